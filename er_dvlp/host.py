@@ -21,7 +21,7 @@ from .errors import FrameError, KinematicsError
 from .frames import check_frame, invT
 from .plugins import KinematicsEntry, Registry, collect, make_plugin_manager
 from .robot import Robot, load_robot
-from .warnings import WARN_CNFG, Warn
+from .warnings import WARN_CNFG, WARN_NO_INVKIN, WARN_UNREACH, Warn
 
 __all__ = ["Host", "InverseResult", "TraceResult"]
 
@@ -30,6 +30,9 @@ Array = NDArray[np.float64]
 #: Largest deviation of R^T R from identity accepted in a target frame.
 TARGET_TOL = 1e-6
 _CODE_MIN, _CODE_MAX = min(int(w) for w in Warn), max(int(w) for w in Warn)
+#: Warnings whose joints may be left unset (NaN): the EASY-ROB idiom for a configuration
+#: that is not reached or not provided.
+UNSET_OK = (int(WARN_UNREACH), int(WARN_CNFG), int(WARN_NO_INVKIN))
 
 
 @dataclass(frozen=True)
@@ -274,7 +277,7 @@ class Host:
                 if ((w < _CODE_MIN) | (w > _CODE_MAX)).any():
                     raise KinematicsError(f"{_who(e)}: inverse_batch returned warnings that "
                                           "are no WARN_* codes")
-                if ((w != WARN_CNFG) & ~np.isfinite(q).all(axis=-1)).any():
+                if (~np.isin(w, UNSET_OK) & ~np.isfinite(q).all(axis=-1)).any():
                     raise KinematicsError(f"{_who(e)}: inverse_batch returned NaN or inf "
                                           "joints for a configuration it provides")
             return q, w, tuple(ctx.messages)
@@ -317,10 +320,10 @@ class Host:
             if not _CODE_MIN <= code <= _CODE_MAX:
                 raise KinematicsError(f"{_who(e)}: configuration {k} has warning {code}, "
                                       "not a WARN_* code")
-        if not np.isfinite(q).all():  # NaN rows are fine where the warning is WARN_CNFG
+        if not np.isfinite(q).all():  # NaN rows are fine for Unreach, Cnfg and No InvKin
             finite = np.isfinite(q).all(axis=1).tolist()
             for k, code in enumerate(codes):
-                if code != WARN_CNFG and not finite[k]:
+                if code not in UNSET_OK and not finite[k]:
                     raise KinematicsError(f"{_who(e)}: configuration {k} ({Warn(code).label})"
                                           f" has NaN or inf joint values {q[k].tolist()}")
         return q.copy(), w.copy()

@@ -187,7 +187,7 @@ def run_stage(series: str, stage_id: str, robot: str | Path | None = None) -> St
 
 def format_run(run: StageRun) -> str:
     """The message window and a table per target, joints in deg (mm for linear axes)."""
-    from .cli import fmt_vec, joints_to_user, pose_to_user
+    from ._format import fmt_vec, joints_to_user, pose_to_user
 
     st = run.stage
     lines = [f"{st.series} stage {st.id}: {st.adds}",

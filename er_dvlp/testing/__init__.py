@@ -176,7 +176,7 @@ def check_kinematics(
 def format_report(report: CheckReport, command: str | None = None) -> str:
     """A table of the properties, then every counterexample in deg/mm with the commands
     that reproduce it."""
-    from ..cli import fmt_vec, joints_to_user, pose_to_user
+    from .._format import fmt_vec, joints_to_user, pose_to_user
     from ..warnings import Warn  # noqa: F401  (names in counterexamples)
 
     r = report.robot
