@@ -34,6 +34,7 @@ from .errors import (
     KinematicsError,
     NoActiveRobotError,
     PluginError,
+    RangeWarning,
     RobotFileError,
 )
 from .frames import (
@@ -129,6 +130,7 @@ __all__ = [
     "NoActiveRobotError",
     "PluginError",
     "R_mal_R",
+    "RangeWarning",
     "Robot",
     "RobotFileError",
     "T_mal_T",

@@ -58,12 +58,22 @@ def _readonly(a: ArrayLike) -> Array:
     return out
 
 
+def readonly_view(a: ArrayLike) -> Array:
+    """A view of a private read-only copy of ``a``: ``setflags(write=True)`` on it fails
+    (a view of a read-only array cannot be made writable), so nobody holding it can
+    change the original."""
+    return _readonly(a).view()
+
+
 class KinContext:
     """What one kinematics call sees: the robot, current joints, Sub_ID and the outputs.
 
     ``q`` ``(configs, dofs)`` and ``warnings`` ``(configs,)`` are the output buffers a
     plugin fills EASY-ROB style (``inq_q(k)[:] = ...``, ``inq_warnings()[k] = ...``);
-    they start as NaN and ``WARN_CNFG`` (not provided). ``q_solut`` is read-only.
+    they start as NaN and ``WARN_CNFG`` (not provided): a configuration the plugin does
+    not write stays "not provided" with NaN joints. ``warnings`` is an int64 array (numpy
+    converts what is assigned to it). ``q_solut`` is a read-only view that cannot be made
+    writable.
     """
 
     __slots__ = ("configs", "messages", "number", "q", "q_solut", "robot", "sub_id",
@@ -72,9 +82,7 @@ class KinContext:
     def __init__(self, robot: Robot, q_solut: ArrayLike, configs: int, sub_id: int = 0,
                  number: int | None = None) -> None:
         self.robot = robot
-        qs = np.asarray(q_solut, dtype=np.float64).view()
-        qs.flags.writeable = False  # a read-only view: the host never changes it in place
-        self.q_solut = qs
+        self.q_solut = readonly_view(q_solut)
         self.configs = configs
         self.sub_id = sub_id
         self.number = number
@@ -153,12 +161,16 @@ def inq_num_configs() -> int:
 
 
 def inq_q_solut() -> Array:
-    """Current joint values ``(dofs,)`` [rad or mm], read-only."""
+    """Current joint values ``(dofs,)`` [rad or mm], a read-only view that cannot be made
+    writable."""
     return current().q_solut
 
 
 def inq_q(k: int) -> Array:
-    """Output joint vector of configuration ``k`` (a writable view: ``inq_q(k)[:] = q``)."""
+    """Output joint vector of configuration ``k`` (a writable view: ``inq_q(k)[:] = q``).
+
+    Before the plugin writes it holds NaN, and its warning is ``WARN_CNFG`` (not provided).
+    """
     ctx = current()
     if not 0 <= k < ctx.configs:
         raise IndexError(f"configuration {k} does not exist; this call has {ctx.configs} "
@@ -212,13 +224,18 @@ def inq_invkin_no() -> int | None:
 
 
 def inq_tTw() -> Array:
-    """Tool frame tTw (TIP -> TCP), 4x4, read-only."""
-    return current().robot.tool
+    """Tool frame tTw (TIP -> TCP), 4x4, read-only (a view that cannot be made writable)."""
+    r = current().robot
+    view: Array = r.cached("er_dvlp.context.tTw", lambda: readonly_view(r.tool))
+    return view
 
 
 def inq_bT0() -> Array:
-    """Base frame bT0 (Robot Base to 1st Joint), 4x4, read-only."""
-    return current().robot.base
+    """Base frame bT0 (Robot Base to 1st Joint), 4x4, read-only (a view that cannot be
+    made writable)."""
+    r = current().robot
+    view: Array = r.cached("er_dvlp.context.bT0", lambda: readonly_view(r.base))
+    return view
 
 
 def info_line_msg(text: object) -> None:

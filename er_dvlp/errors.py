@@ -8,6 +8,7 @@ __all__ = [
     "KinematicsError",
     "NoActiveRobotError",
     "PluginError",
+    "RangeWarning",
     "RobotFileError",
 ]
 
@@ -44,3 +45,8 @@ class PluginError(ErDvlpError):
 
 class KinematicsError(ErDvlpError):
     """A kinematics call failed: no solver on a slot, a plugin raised or answered badly."""
+
+
+class RangeWarning(UserWarning):
+    """Joint values far outside their travel ranges (more than 360 deg beyond a rotary
+    joint's range): most likely degrees passed where the API takes radians."""

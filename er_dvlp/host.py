@@ -6,9 +6,10 @@ Data flows one way: robot file -> :class:`~er_dvlp.Robot` -> :class:`Host` -> sl
 
 from __future__ import annotations
 
-import traceback
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+import math
+import os
+import warnings
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import ModuleType
 from typing import Any, Literal
@@ -16,99 +17,69 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .context import activate
-from .errors import FrameError, KinematicsError
-from .frames import check_frame, invT
+from ._answers import UNSET_OK, check_arrays, check_batch, from_pairs, plugin_failed, who
+from ._results import TRACE_TOL, InverseResult, TraceResult
+from ._targets import BLOCK, TARGET_TOL, as_targets, check_block
+from .context import _ACTIVE, KinContext, activate
+from .errors import FrameError, KinematicsError, RangeWarning, RobotFileError
 from .plugins import KinematicsEntry, Registry, collect, make_plugin_manager
 from .robot import Robot, load_robot
-from .warnings import WARN_CNFG, WARN_NO_INVKIN, WARN_UNREACH, Warn
+from .warnings import WARN_CNFG, Warn
 
-__all__ = ["Host", "InverseResult", "TraceResult"]
+__all__ = ["BLOCK", "TARGET_TOL", "TRACE_TOL", "UNSET_OK", "Host", "InverseResult",
+           "TraceResult"]
 
 Array = NDArray[np.float64]
-
-#: Largest deviation of R^T R from identity accepted in a target frame.
-TARGET_TOL = 1e-6
-_CODE_MIN, _CODE_MAX = min(int(w) for w in Warn), max(int(w) for w in Warn)
-#: Warnings whose joints may be left unset (NaN): the EASY-ROB idiom for a configuration
-#: that is not reached or not provided.
-UNSET_OK = (int(WARN_UNREACH), int(WARN_CNFG), int(WARN_NO_INVKIN))
+Progress = Callable[[int, int], object]
+_CNFG = int(WARN_CNFG)
+_TWO_PI = 2.0 * math.pi
+# (entry, configs, sub_id, note, labels) of one (number, sub_id) selection
+_Selection = tuple[KinematicsEntry, int, int, "str | None", tuple[str, ...]]
 
 
-@dataclass(frozen=True)
-class InverseResult:
-    """What one ``host.inverse`` call returns.
-
-    ``q``: ``(configs, dofs)`` joint values [rad/mm] (``(N, configs, dofs)`` for a batch);
-    ``warnings``: one :class:`~er_dvlp.Warn` code per configuration; ``messages``: the
-    message-window lines of the call; ``number``/``sub_id``/``name``: what was called.
-    """
-
-    q: Array
-    warnings: NDArray[np.int64]
-    messages: tuple[str, ...]
-    number: int
-    sub_id: int
-    name: str
-
-    @property
-    def configs(self) -> int:
-        return int(self.q.shape[-2])
-
-    @property
-    def ok(self) -> NDArray[np.bool_]:
-        """True where the configuration is marked OK."""
-        return self.warnings == int(Warn.OK)
-
-    def warning_names(self) -> list[str]:
-        """EASY-ROB's names ("OK", "Unreach", ...) of a single call's warnings."""
-        return [Warn(int(w)).label for w in np.ravel(self.warnings)]
-
-
-@dataclass(frozen=True)
-class TraceResult:
-    """A TCP jog: the TCP positions actually reached and how straight they lie.
-
-    ``points``: ``(M, 3)`` TCP positions [mm] from the forward kinematics of the joints
-    the inverse returned (not the targets); ``q``: ``(M, dofs)``; ``config``: the
-    configuration index followed; ``straightness``: largest distance [mm] of a point
-    from the commanded line; ``drift``: distance [mm] of the last point from where it
-    should be (the start after back-and-forth passes, the end of a single move); both
-    are ~0 for a correct inverse. ``failed``: steps whose configuration was not
-    reached (Unreach, not provided), skipped.
-    """
-
-    points: Array
-    q: Array
-    config: int
-    straightness: float
-    drift: float
-    failed: tuple[int, ...] = field(default_factory=tuple)
+def _deg(v: float, rotary: bool) -> str:
+    return f"{math.degrees(v):.6g} deg" if rotary else f"{v:.6g} mm"
 
 
 class Host:
     """The kinematics host for one robot.
 
     ``Host(robot, plugins=(...))``: ``robot`` is a :class:`Robot` or a robot-file path;
-    ``plugins`` files, folders or modules (see :mod:`er_dvlp.plugins` for every place
-    plugins come from); ``entry_points=False`` switches installed entry points off;
-    ``env=False`` ignores ``ER_DVLP_PLUGINS``.
+    ``plugins`` files, folders or modules, or one path (see :mod:`er_dvlp.plugins` for
+    every place plugins come from); ``entry_points=False`` switches installed entry points
+    off; ``env=False`` ignores ``ER_DVLP_PLUGINS``; ``q`` the start joints [rad/mm].
+
+    A host keeps a few buffers between calls; use one host per thread.
     """
 
     def __init__(
         self,
         robot: Robot | str | Path,
-        plugins: Sequence[str | Path | ModuleType | object] = (),
+        plugins: Sequence[str | Path | ModuleType | object] | str | Path = (),
         *,
         entry_points: bool | None = None,
         env: bool = True,
         q: ArrayLike | None = None,
     ) -> None:
-        self.robot = robot if isinstance(robot, Robot) else load_robot(robot)
+        if isinstance(robot, Robot):
+            self.robot = robot
+        elif isinstance(robot, str | os.PathLike):
+            self.robot = load_robot(robot)
+        else:
+            raise RobotFileError(repr(robot), None, "not a robot: Host() takes a Robot or the "
+                                 f"path of a robot file (str or Path), got {type(robot).__name__}")
         self.plugin_manager = make_plugin_manager(
-            plugins, robot_plugins=self.robot.plugins, entry_points=entry_points, env=env)
+            plugins, robot_plugins=self.robot.plugins, entry_points=entry_points, env=env,
+            robot_file=self.robot.path)
         self.registry: Registry = collect(self.plugin_manager)
-        self._q = np.zeros(self.robot.dofs)
+        #: Notes of the plugin set-up (an explicit plugin taking an installed one's slot).
+        self.notes: tuple[str, ...] = tuple(self.registry.notes)
+        self._dofs = self.robot.dofs
+        self._rot = self.robot.rotary
+        self._lo, self._hi = self.robot.lower, self.robot.upper
+        self._selections: dict[tuple[Any, Any], _Selection] = {}
+        self._contexts: dict[tuple[int, int, int], KinContext] = {}
+        self._set_q(np.zeros(self._dofs))
         self._trace: list[Array] = []
         self._forward_entry = self._find_forward()
         if q is not None:
@@ -127,13 +98,41 @@ class Host:
                     f"{self.robot.name}: no inverse kinematics selected; give number= "
                     "(--kin N) or add [inverse] number = N to the robot file")
             number = self.robot.inverse.number
-        e = self.registry.get(number)
+        if isinstance(number, bool) or not isinstance(number, int | np.integer):
+            raise KinematicsError(f"number must be an integer slot (e.g. 17), got "
+                                  f"{type(number).__name__} {number!r}")
+        e = self.registry.get(int(number))
         if e is None:
             have = ", ".join(str(x.slot) for x in self.registry) or "none"
             raise KinematicsError(
                 f"no kinematics on slot {number} (registered: {have}); load the plugin "
                 "that provides it with plugins= / --plugins PATH or ER_DVLP_PLUGINS")
         return e
+
+    def _select(self, number: Any, sub_id: Any) -> _Selection:
+        e = self.entry(number)
+        inv = self.robot.inverse
+        selected = inv is not None and inv.number == e.slot
+        if sub_id is None:
+            sid = inv.sub_id if selected and inv is not None else 0
+        elif isinstance(sub_id, bool) or not isinstance(sub_id, int | np.integer):
+            raise KinematicsError(f"sub_id must be an integer 0..99, got "
+                                  f"{type(sub_id).__name__} {sub_id!r}")
+        elif not 0 <= sub_id <= 99:
+            raise KinematicsError(f"sub_id must be 0..99, got {sub_id}")
+        else:
+            sid = int(sub_id)
+        configs, note = e.configs, None
+        if selected and inv is not None and inv.configs != e.configs:
+            if inv.configs < e.configs:
+                configs = inv.configs
+            else:
+                note = (f"robot file asks for {inv.configs} configurations; slot {e.slot} "
+                        f"provides {e.configs}")
+        sel = (e, configs, sid, note, e.labels[:configs])
+        if (number is None or type(number) is int) and (sub_id is None or type(sub_id) is int):
+            self._selections[(number, sub_id)] = sel
+        return sel
 
     def _find_forward(self) -> KinematicsEntry | None:
         inv = self.robot.inverse
@@ -152,13 +151,38 @@ class Host:
         """Current joint values [rad/mm] (``inq_q_solut()`` inside a call)."""
         return self._q.copy()
 
-    def move_to(self, q: ArrayLike) -> None:
-        """Set the current joints; the numerical solver starts from them."""
-        a = np.asarray(q, dtype=np.float64)
-        if a.shape != (self.robot.dofs,) or not np.all(np.isfinite(a)):
-            raise FrameError(f"{self.robot.name}: move_to needs {self.robot.dofs} finite joint "
+    def _set_q(self, q: Array) -> None:
+        a = np.array(q, dtype=np.float64)
+        a.flags.writeable = False
+        self._q = a
+        self._qv = a.view()  # what plugins see: a view of a read-only array stays read-only
+
+    def move_to(self, q: ArrayLike, *, allow_outside: bool = False) -> None:
+        """Set the current joints [rad/mm]; the numerical solver starts from them.
+
+        Joints outside their travel ranges are refused (naming axis, value and range)
+        unless ``allow_outside=True``.
+        """
+        try:
+            a = np.asarray(q, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise FrameError(f"{self.robot.name}: move_to needs {self._dofs} joint values "
+                             f"[rad/mm], got {q!r}") from None
+        if a.shape != (self._dofs,) or not np.all(np.isfinite(a)):
+            raise FrameError(f"{self.robot.name}: move_to needs {self._dofs} finite joint "
                              f"values, got shape {a.shape}")
-        self._q = a.copy()
+        if not allow_outside:
+            out = np.flatnonzero((a < self._lo - 1e-9) | (a > self._hi + 1e-9))
+            if out.size:
+                j = int(out[0])
+                rot = bool(self._rot[j])
+                raise KinematicsError(
+                    f"{self.robot.name}: axis {j + 1} = {_deg(a[j], rot)}"
+                    + (f" ({a[j]:.6g} rad)" if rot else "")
+                    + f" lies outside its travel range {_deg(self._lo[j], rot)} .. "
+                    f"{_deg(self._hi[j], rot)}; the API takes radians (use er.RAD); pass "
+                    "allow_outside=True to move there anyway")
+        self._set_q(a)
 
     def move_to_config(self, k: int, number: int | None = None) -> InverseResult:
         """Drive to configuration ``k`` of the current TIP pose ("Simulate / Move to /
@@ -171,28 +195,47 @@ class Host:
         if w in (Warn.UNREACH, Warn.CNFG, Warn.NO_INVKIN):
             raise KinematicsError(f"configuration {k} of the current pose is {w.label}; "
                                   "the robot stays where it is")
-        self._q = res.q[k].copy()
+        self._set_q(res.q[k])
         return res
 
     # --- forward kinematics ------------------------------------------------------
+    def _warn_far(self, q: ArrayLike) -> None:
+        a = np.asarray(q, dtype=np.float64)
+        if a.ndim == 0 or a.shape[-1] != self._dofs:
+            return  # the forward kinematics says what is wrong
+        far = self._rot & ((a < self._lo - _TWO_PI) | (a > self._hi + _TWO_PI))
+        if far.any():
+            idx = np.argwhere(far)[0]
+            j = int(idx[-1])
+            v = float(a[tuple(idx)])
+            warnings.warn(
+                f"{self.robot.name}: axis {j + 1} = {v:.6g} rad ({math.degrees(v):.6g} deg) "
+                f"lies more than 360 deg outside its travel range "
+                f"{_deg(self._lo[j], True)} .. {_deg(self._hi[j], True)}: degrees passed as "
+                "radians? (the API takes radians; use er.RAD)", RangeWarning, stacklevel=3)
+
     def forward(self, q: ArrayLike) -> Array:
-        """Base -> TIP, from the robot's description or from the plugin's ``forward``."""
+        """Base -> TIP, from the robot's description or from the plugin's ``forward``.
+
+        Warns (:class:`~er_dvlp.RangeWarning`, once per call) when a rotary joint lies
+        more than 360 deg outside its travel range: degrees passed as radians.
+        """
+        self._warn_far(q)
         e = self._forward_entry
         if e is None:
             return self.robot.forward(q)
         qa = self.robot._check_q(q)
-        flat = qa.reshape(-1, self.robot.dofs)
+        flat = qa.reshape(-1, self._dofs)
         out = np.empty((flat.shape[0], 4, 4))
         for i, qi in enumerate(flat):  # a user plugin's forward takes one joint vector
             with activate(self.robot, q_solut=qi, configs=e.configs, number=e.slot):
                 try:
                     T = np.asarray(e.forward(qi.copy()), dtype=np.float64)
-                except Exception as exc:
-                    raise self._plugin_failed(e, "forward", exc) from exc
+                except (Exception, KeyboardInterrupt, SystemExit) as exc:
+                    plugin_failed(e, "forward", exc)
             if T.shape != (4, 4) or not np.all(np.isfinite(T)):
-                raise KinematicsError(f"slot {e.slot} {e.name!r} (plugin {e.plugin!r}): "
-                                      f"forward returned {T.shape} / non-finite values; "
-                                      "it must return one finite 4x4 frame")
+                raise KinematicsError(f"{who(e)}: forward returned {T.shape} / non-finite "
+                                      "values; it must return one finite 4x4 frame")
             out[i] = self.robot.base @ T
         return out.reshape(*qa.shape[:-1], 4, 4)
 
@@ -201,132 +244,118 @@ class Host:
         return self.forward(q) @ self.robot.tool
 
     # --- inverse kinematics ------------------------------------------------------
-    def inverse(
-        self, bTt: ArrayLike, number: int | None = None, sub_id: int | None = None
-    ) -> InverseResult:
-        """Solve the target(s) bTt (base -> TIP, ``(4, 4)`` or ``(N, 4, 4)``).
+    def inverse(self, bTt: ArrayLike, number: int | None = None, sub_id: int | None = None,
+                *, progress: Progress | None = None) -> InverseResult:
+        """Solve the target(s) bTt (base -> TIP, ``(4, 4)`` or ``(N, 4, 4)``, mm).
 
         Uses the robot file's ``[inverse]`` unless ``number``/``sub_id`` say otherwise.
-        Every configuration's joint vector comes back with a warning code.
+        Every configuration's joint vector comes back with a warning code. A batch is
+        checked and solved in blocks of :data:`BLOCK` targets; ``progress(done, total)``
+        is called after each block. Targets are checked and re-orthonormalised as
+        :mod:`er_dvlp._targets` says (docs/hooks.md).
         """
-        T = check_frame(bTt, "target bTt", tol=TARGET_TOL)
-        e = self.entry(number)
-        inv = self.robot.inverse
-        selected = inv is not None and inv.number == e.slot
-        if sub_id is None:
-            sub_id = inv.sub_id if selected and inv is not None else 0
-        elif not 0 <= sub_id <= 99:
-            raise KinematicsError(f"sub_id must be 0..99, got {sub_id}")
-        configs = e.configs
-        note = None
-        if selected and inv is not None and inv.configs != e.configs:
-            if inv.configs < e.configs:
-                configs = inv.configs
-            else:
-                note = (f"robot file asks for {inv.configs} configurations; slot {e.slot} "
-                        f"provides {e.configs}")
-        if T.ndim == 2:
-            q, w, msgs = self._call(e, T, configs, sub_id)
-        elif T.ndim == 3:
-            q, w, msgs = self._call_batch(e, T, configs, sub_id)
+        sel = self._selections.get((number, sub_id)) if (
+            (number is None or type(number) is int)
+            and (sub_id is None or type(sub_id) is int)) else None
+        if sel is None:
+            sel = self._select(number, sub_id)
+        A = as_targets(bTt)
+        if A.ndim == 2:
+            return self._one(sel, check_block(A[None]))
+        return self._batch(sel, A, progress)
+
+    def _context(self, e: KinematicsEntry, configs: int, sid: int) -> KinContext:
+        ctx = self._contexts.pop((e.slot, configs, sid), None)
+        if ctx is None:
+            ctx = KinContext(self.robot, self._q, configs, sid, e.slot)
         else:
-            raise FrameError(f"target bTt: expected (4, 4) or (N, 4, 4), got {T.shape}")
+            ctx.q.fill(np.nan)
+            ctx.warnings.fill(_CNFG)
+            ctx.messages = []
+        ctx.q_solut = self._qv
+        return ctx
+
+    def _one(self, sel: _Selection, T: Array) -> InverseResult:
+        e, configs, sid, note, labels = sel
+        ctx = self._context(e, configs, sid)
+        token = _ACTIVE.set(ctx)
+        try:
+            if e.builtin and e.inverse_batch is not None:
+                ans = e.inverse_batch(T)
+            else:
+                T.flags.writeable = False
+                ans = e.inverse(T[0])
+        except (Exception, KeyboardInterrupt, SystemExit) as exc:
+            plugin_failed(e, "inverse", exc)
+        finally:
+            _ACTIVE.reset(token)
+        if e.builtin and e.inverse_batch is not None:
+            q3, w2 = ans  # the host's own solvers answer in shape
+            q, w = q3[0, :configs], w2[0, :configs]
+        else:
+            if ans is None:
+                q, w = ctx.q.copy(), ctx.warnings.copy()
+            else:
+                q, w = from_pairs(e, ans, configs, self._dofs)
+            check_arrays(e, q[None], w[None], "inverse")
+        msgs = tuple(ctx.messages)
+        self._contexts[(e.slot, configs, sid)] = ctx
         if note:
             msgs = (note, *msgs)
-        return InverseResult(q, w, msgs, e.slot, sub_id, e.name)
+        return InverseResult(q, w, msgs, e.slot, sid, e.name, labels)
 
-    def _plugin_failed(self, e: KinematicsEntry, what: str, exc: Exception) -> KinematicsError:
-        tb = traceback.extract_tb(exc.__traceback__)[1:]  # drop the host's own frame
-        lines = "".join(traceback.format_list(tb)).rstrip()
-        return KinematicsError(
-            f"slot {e.slot} {e.name!r} (plugin {e.plugin!r}): {what} raised "
-            f"{type(exc).__name__}: {exc}" + (f"\n{lines}" if lines else ""))
-
-    def _call(self, e: KinematicsEntry, T: Array, configs: int, sub_id: int
-              ) -> tuple[Array, NDArray[np.int64], tuple[str, ...]]:
-        target = T.copy()
-        target.setflags(write=False)
-        with activate(self.robot, q_solut=self._q, configs=configs, sub_id=sub_id,
-                      number=e.slot) as ctx:
+    def _batch(self, sel: _Selection, A: Array, progress: Progress | None) -> InverseResult:
+        e, configs, sid, note, labels = sel
+        n, dofs = A.shape[0], self._dofs
+        for s in range(0, n, BLOCK):  # every target is checked before any plugin runs
+            check_block(A[s:s + BLOCK], start=s)
+        q = np.empty((n, configs, dofs))
+        w = np.empty((n, configs), dtype=np.int64)
+        msgs: list[str] = [note] if note else []
+        for s in range(0, n, BLOCK):
+            blk = check_block(A[s:s + BLOCK], start=s)
+            m = blk.shape[0]
+            ctx = self._context(e, configs, sid)
+            token = _ACTIVE.set(ctx)
             try:
-                ans = e.inverse(target)
-            except Exception as exc:
-                raise self._plugin_failed(e, "inverse", exc) from exc
-        q, w = self._answer(e, ans, ctx.q, ctx.warnings, configs)
-        return q, w, tuple(ctx.messages)
+                if e.inverse_batch is not None:
+                    if not e.builtin:
+                        blk.flags.writeable = False  # a read-only copy of the caller's
+                    try:
+                        ans = e.inverse_batch(blk)
+                    except (Exception, KeyboardInterrupt, SystemExit) as exc:
+                        plugin_failed(e, "inverse_batch", exc)
+                    q[s:s + m], w[s:s + m] = check_batch(e, ans, m, configs, dofs, s)
+                else:
+                    self._per_target(e, ctx, blk, q[s:s + m], w[s:s + m])
+                    check_arrays(e, q[s:s + m], w[s:s + m], "inverse", s)
+            finally:
+                _ACTIVE.reset(token)
+            msgs += ctx.messages
+            self._contexts[(e.slot, configs, sid)] = ctx
+            if progress is not None:
+                progress(s + m, n)
+        return InverseResult(q, w, tuple(msgs), e.slot, sid, e.name, labels)
 
-    def _call_batch(self, e: KinematicsEntry, T: Array, configs: int, sub_id: int
-                    ) -> tuple[Array, NDArray[np.int64], tuple[str, ...]]:
-        if e.inverse_batch is not None:
-            with activate(self.robot, q_solut=self._q, configs=configs, sub_id=sub_id,
-                          number=e.slot) as ctx:
-                try:
-                    q, w = e.inverse_batch(T)
-                except Exception as exc:
-                    raise self._plugin_failed(e, "inverse_batch", exc) from exc
-            q = np.asarray(q, dtype=np.float64)
-            w = np.asarray(w)
-            n, dofs = T.shape[0], self.robot.dofs
-            if q.ndim != 3 or q.shape[0] != n or q.shape[1] < configs or q.shape[2] != dofs \
-                    or w.shape != q.shape[:2]:
-                raise KinematicsError(
-                    f"{_who(e)}: inverse_batch returned q {q.shape} and warnings {w.shape}; "
-                    f"expected ({n}, {configs}, {dofs}) and ({n}, {configs})")
-            q, w = q[:, :configs], w[:, :configs].astype(np.int64)
-            if not e.builtin:
-                if ((w < _CODE_MIN) | (w > _CODE_MAX)).any():
-                    raise KinematicsError(f"{_who(e)}: inverse_batch returned warnings that "
-                                          "are no WARN_* codes")
-                if (~np.isin(w, UNSET_OK) & ~np.isfinite(q).all(axis=-1)).any():
-                    raise KinematicsError(f"{_who(e)}: inverse_batch returned NaN or inf "
-                                          "joints for a configuration it provides")
-            return q, w, tuple(ctx.messages)
-        qs = np.empty((T.shape[0], configs, self.robot.dofs))
-        ws = np.empty((T.shape[0], configs), dtype=np.int64)
-        msgs: list[str] = []
-        for i in range(T.shape[0]):  # a user plugin solves one target per call
-            qs[i], ws[i], m = self._call(e, T[i], configs, sub_id)
-            msgs += m
-        return qs, ws, tuple(msgs)
-
-    def _answer(self, e: KinematicsEntry, ans: Any, q_buf: Array, w_buf: NDArray[np.int64],
-                configs: int) -> tuple[Array, NDArray[np.int64]]:
-        dofs = self.robot.dofs
-        if ans is None:
-            q, w = q_buf, w_buf
-        else:
+    def _per_target(self, e: KinematicsEntry, ctx: KinContext, blk: Array, q: Array,
+                    w: NDArray[np.int64]) -> None:
+        """A user plugin solves one target per call: call it for each row of ``blk``."""
+        blk.flags.writeable = False
+        configs, dofs, nan = ctx.configs, self._dofs, np.nan
+        cq, cw, inverse = ctx.q, ctx.warnings, e.inverse
+        for i in range(blk.shape[0]):
+            if i:
+                cq.fill(nan)
+                cw.fill(_CNFG)
             try:
-                pairs = list(ans)
-            except TypeError:
-                raise KinematicsError(f"{_who(e)}: inverse returned {type(ans).__name__}; "
-                                      "return None (EASY-ROB style) or (q, warning) pairs"
-                                      ) from None
-            if len(pairs) < configs:
-                raise KinematicsError(f"{_who(e)}: returned {len(pairs)} configurations, "
-                                      f"{configs} expected")
-            try:
-                if not all(len(p) == 2 for p in pairs[:configs]):
-                    raise ValueError
-                q = np.array([p[0] for p in pairs[:configs]],
-                             dtype=np.float64).reshape(configs, dofs)
-                w = np.array([p[1] for p in pairs[:configs]], dtype=np.int64)
-            except (TypeError, ValueError, IndexError):
-                k = next((k for k, p in enumerate(pairs[:configs]) if not _is_pair(p, dofs)), 0)
-                raise KinematicsError(
-                    f"{_who(e)}: configuration {k} is not a (q, warning) pair with q of "
-                    f"{dofs} values: {pairs[k]!r}") from None
-        codes = w.tolist()
-        for k, code in enumerate(codes):  # a handful of configurations: plain Python
-            if not _CODE_MIN <= code <= _CODE_MAX:
-                raise KinematicsError(f"{_who(e)}: configuration {k} has warning {code}, "
-                                      "not a WARN_* code")
-        if not np.isfinite(q).all():  # NaN rows are fine for Unreach, Cnfg and No InvKin
-            finite = np.isfinite(q).all(axis=1).tolist()
-            for k, code in enumerate(codes):
-                if code not in UNSET_OK and not finite[k]:
-                    raise KinematicsError(f"{_who(e)}: configuration {k} ({Warn(code).label})"
-                                          f" has NaN or inf joint values {q[k].tolist()}")
-        return q.copy(), w.copy()
+                ans = inverse(blk[i])
+            except (Exception, KeyboardInterrupt, SystemExit) as exc:
+                plugin_failed(e, "inverse", exc)
+            if ans is None:
+                q[i] = cq
+                w[i] = cw
+            else:
+                q[i], w[i] = from_pairs(e, ans, configs, dofs)
 
     # --- TCP jog and trace -------------------------------------------------------
     def _config_of_current(self, number: int | None) -> int:
@@ -346,50 +375,21 @@ class Host:
         steps: int = 20,
         passes: int = 1,
         number: int | None = None,
+        *,
+        tol: float = TRACE_TOL,
     ) -> TraceResult:
         """Jog the TCP by (dx, dy, dz) mm along the world (base) or tool frame.
 
         The move is cut into ``steps`` straight steps, each solved by the inverse in
         the configuration the robot is in now; ``passes`` > 1 goes back and forth that
-        many times (there and back is one pass when ``passes`` > 1). The TCP positions
-        reached (FK of the solutions) are recorded in :attr:`trace`.
+        many times (there and back is one pass when ``passes`` > 1). Each step's reached
+        TCP (FK of the solution) is measured against its commanded point on the line
+        start TCP + s * offset; ``tol`` [mm] decides :attr:`TraceResult.passed`. The
+        reached positions are recorded in :attr:`trace`.
         """
-        if frame not in ("world", "tool"):
-            raise KinematicsError(f"frame must be 'world' or 'tool', got {frame!r}")
-        if steps < 1 or passes < 1:
-            raise KinematicsError("steps and passes must be >= 1")
-        k = self._config_of_current(number)
-        start_tcp = self.forward_tcp(self._q)
-        d = np.array([dx, dy, dz], dtype=np.float64)
-        offset = d if frame == "world" else start_tcp[:3, :3] @ d
-        s = np.linspace(0.0, 1.0, steps + 1)[1:]
-        if passes == 1:
-            path = s
-        else:
-            one = np.concatenate([s, 1.0 - s])
-            path = np.tile(one, passes)
-        targets_tcp = np.broadcast_to(start_tcp, (len(path), 4, 4)).copy()
-        targets_tcp[:, :3, 3] += path[:, None] * offset
-        targets = targets_tcp @ invT(self.robot.tool)
-        points = [start_tcp[:3, 3].copy()]
-        qs = [self._q.copy()]
-        failed = []
-        for i, target in enumerate(targets):
-            res = self.inverse(target, number=number)
-            if res.warnings[k] not in (Warn.OK, Warn.SINGULAR, Warn.SWE_EXCEED):
-                failed.append(i)
-                continue
-            self._q = res.q[k].copy()
-            qs.append(self._q.copy())
-            points.append(self.forward_tcp(self._q)[:3, 3])
-        pts = np.array(points)
-        self._trace.extend(pts)
-        u = offset / (np.linalg.norm(offset) or 1.0)
-        rel = pts - pts[0]
-        dev = rel - (rel @ u)[:, None] * u
-        return TraceResult(pts, np.array(qs), k, float(np.linalg.norm(dev, axis=1).max()),
-                           float(np.linalg.norm(pts[-1] - pts[0])) if passes > 1 else
-                           float(np.linalg.norm(pts[-1] - (pts[0] + offset))), tuple(failed))
+        from ._jog import jog
+
+        return jog(self, dx, dy, dz, frame, steps, passes, number, tol)
 
     @property
     def trace(self) -> Array:
@@ -401,17 +401,4 @@ class Host:
 
     def __repr__(self) -> str:
         return f"Host({self.robot!r}, slots={[e.slot for e in self.registry]})"
-
-
-def _who(e: KinematicsEntry) -> str:
-    return f"slot {e.slot} {e.name!r} (plugin {e.plugin!r})"
-
-
-def _is_pair(p: Any, dofs: int) -> bool:
-    try:
-        qk, wk = p
-        int(wk)
-        return np.asarray(qk, dtype=np.float64).shape == (dofs,)
-    except (TypeError, ValueError):
-        return False
 

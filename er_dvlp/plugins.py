@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import logging
 import os
 import sys
+import threading
 import traceback
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -29,6 +31,7 @@ from typing import Any
 import pluggy
 
 from . import hookspecs
+from ._failures import mark_interrupt, short_traceback
 from .errors import PluginError
 from .solvers import BUILTIN_SLOTS
 
@@ -43,16 +46,32 @@ __all__ = [
     "make_plugin_manager",
 ]
 
+NOTE_LOGGER = logging.getLogger("er_dvlp.plugins")
+"""Notes about plugins (an explicit plugin taking a slot from an installed one), logged at
+WARNING level once per process: without logging configured Python prints them on stderr."""
+
 ENTRY_POINT_GROUP = "er_dvlp"
 ENV_PLUGINS = "ER_DVLP_PLUGINS"
 ENV_NO_ENTRY_POINTS = "ER_DVLP_NO_ENTRY_POINTS"
 USER_SLOTS = range(2, 14)
 MAX_SLOT = 99
+#: Where a plugin came from: the host's own solvers, an installed distribution's entry
+#: point, or given explicitly (``plugins=``, ``--plugins``, ``ER_DVLP_PLUGINS``, robot file).
+BUILTIN, ENTRY_POINT, EXPLICIT = "built-in", "entry point", "explicit"
+MAX_LABEL = 40
+_NOTED: set[str] = set()
+_IMPORT_LOCK = threading.RLock()
+_LOADED: dict[str, ModuleType] = {}  # private module name -> module that ran to its end
 
 
 @dataclass(frozen=True)
 class KinematicsEntry:
-    """One line of the selection list: a solver registered on a slot."""
+    """One line of the selection list: a solver registered on a slot.
+
+    ``labels``: one short name per configuration (``"cfg 0"`` .. by default), as the
+    plugin gave them to ``register(..., labels=[...])``; ``origin``: ``"built-in"``,
+    ``"entry point"`` or ``"explicit"`` (see :mod:`er_dvlp.plugins`).
+    """
 
     slot: int
     name: str
@@ -63,25 +82,57 @@ class KinematicsEntry:
     builtin: bool = False
     #: Optional vectorised ``inverse_batch(bTt (N,4,4)) -> (q (N,K,dofs), warnings (N,K))``.
     inverse_batch: Any = None
+    labels: tuple[str, ...] = ()
+    origin: str = EXPLICIT
+
+    def __post_init__(self) -> None:
+        if not self.labels and isinstance(self.configs, int) and 0 <= self.configs <= 8:
+            object.__setattr__(self, "labels", tuple(f"cfg {k}" for k in range(self.configs)))
 
     @property
     def label(self) -> str:
         return f"{self.slot} - {self.name}"
 
 
+def _check_labels(who: str, slot: int, labels: Any, configs: Any) -> tuple[str, ...]:
+    if labels is None:
+        return ()
+    if isinstance(labels, str | bytes) or not isinstance(labels, Sequence):
+        raise PluginError(f"{who}: slot {slot}: labels must be a list of strings, one per "
+                          f"configuration, got {labels!r}")
+    out = tuple(labels)
+    if isinstance(configs, int) and len(out) != configs:
+        raise PluginError(f"{who}: slot {slot}: {len(out)} labels for {configs} "
+                          "configurations; give one label per configuration")
+    for k, lab in enumerate(out):
+        if not isinstance(lab, str) or not lab.strip() or "\n" in lab or len(lab) > MAX_LABEL:
+            raise PluginError(f"{who}: slot {slot}: label {k} must be a short one-line string "
+                              f"(1..{MAX_LABEL} characters), got {lab!r}")
+    return out
+
+
 class Registry:
-    """Slots -> :class:`KinematicsEntry`, filled through the ``er_register_kinematics`` hook."""
+    """Slots -> :class:`KinematicsEntry`, filled through the ``er_register_kinematics`` hook.
+
+    An explicit plugin takes a slot from an entry-point plugin (``notes`` says so);
+    any other pair of plugins on one slot is a :class:`~er_dvlp.PluginError`.
+    """
 
     def __init__(self) -> None:
         self._entries: dict[int, KinematicsEntry] = {}
+        self.notes: list[str] = []
 
-    def register_from(self, plugin: str, *, builtin: bool = False) -> hookspecs.Register:
+    def register_from(self, plugin: str, *, builtin: bool = False,
+                      origin: str | None = None) -> hookspecs.Register:
         """The ``register`` callable handed to one plugin (so errors can name it)."""
+        where = origin or (BUILTIN if builtin else EXPLICIT)
 
         def register(slot: int, name: str, inverse: Any, configs: int,
-                     forward: Any = None, inverse_batch: Any = None) -> None:
+                     forward: Any = None, inverse_batch: Any = None,
+                     labels: Sequence[str] | None = None) -> None:
+            labs = _check_labels(f"plugin {plugin!r}", slot, labels, configs)
             self.add(KinematicsEntry(slot, name, inverse, configs, forward, plugin, builtin,
-                                     inverse_batch))
+                                     inverse_batch, labs, where))
 
         return register
 
@@ -112,8 +163,18 @@ class Registry:
                               f"got {e.inverse!r}")
         if e.forward is not None and not callable(e.forward):
             raise PluginError(f"{who}: slot {e.slot}: forward must be callable or None")
+        if e.inverse_batch is not None and not callable(e.inverse_batch):
+            raise PluginError(f"{who}: slot {e.slot}: inverse_batch must be callable or None")
         old = self._entries.get(e.slot)
         if old is not None:
+            if {old.origin, e.origin} == {ENTRY_POINT, EXPLICIT}:
+                keep, drop = (e, old) if e.origin == EXPLICIT else (old, e)
+                self.notes.append(
+                    f"note: slot {e.slot}: plugin {keep.plugin!r} ({keep.name!r}, given "
+                    f"explicitly) takes the slot from the installed plugin {drop.plugin!r} "
+                    f"({drop.name!r})")
+                self._entries[e.slot] = keep
+                return
             raise PluginError(f"slot {e.slot} is registered twice: by plugin {old.plugin!r} "
                               f"({old.name!r}) and by plugin {e.plugin!r} ({e.name!r}); "
                               "move one of them to a free slot")
@@ -129,6 +190,14 @@ class Registry:
         return len(self._entries)
 
 
+def emit_notes(notes: Iterable[str]) -> None:
+    """Log each note once per process on :data:`NOTE_LOGGER` (WARNING: shown on stderr)."""
+    for n in notes:
+        if n not in _NOTED:
+            _NOTED.add(n)
+            NOTE_LOGGER.warning(n)
+
+
 def _module_name(path: Path) -> str:
     digest = hashlib.sha1(str(path).encode()).hexdigest()[:10]
     stem = "".join(ch if ch.isalnum() else "_" for ch in path.stem)
@@ -136,19 +205,47 @@ def _module_name(path: Path) -> str:
 
 
 def _plugin_traceback(exc: BaseException, path: Path) -> str:
-    """The traceback lines that belong to the plugin file (or all, if none do)."""
-    frames = traceback.extract_tb(exc.__traceback__)
-    own = [f for f in frames if Path(f.filename).resolve() == path] or frames
-    lines = traceback.format_list(own) + traceback.format_exception_only(type(exc), exc)
-    return "".join(lines).rstrip()
+    """The traceback lines that belong to the plugin file (or to no part of the import
+    machinery), then the exception; a SyntaxError shows the plugin's own line and caret."""
+    if isinstance(exc, SyntaxError):
+        return "".join(traceback.format_exception_only(type(exc), exc)).rstrip()
+    return short_traceback(exc, keep=lambda f: Path(f).resolve() == path)
+
+
+def _import_file(name: str, f: Path) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(name, f)
+    if spec is None or spec.loader is None:
+        raise PluginError(f"{f}: not a Python file that can be imported")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod  # the import protocol: visible to the module while it runs
+    try:
+        spec.loader.exec_module(mod)
+    except KeyboardInterrupt as exc:
+        sys.modules.pop(name, None)
+        raise mark_interrupt(exc, f"plugin file {f}, at import") from None
+    except SystemExit as exc:
+        sys.modules.pop(name, None)
+        raise PluginError(f"plugin file {f} called sys.exit({exc.code!r}) at import; a "
+                          "plugin must not end the program (raise an exception instead)"
+                          ) from None
+    except Exception as exc:
+        sys.modules.pop(name, None)
+        raise PluginError(f"plugin file {f} failed to import:\n"
+                          f"{_plugin_traceback(exc, f)}") from None
+    return mod
 
 
 def load_plugin_path(path: str | Path) -> list[tuple[str, ModuleType]]:
     """Import a plugin file, or every ``*.py`` file (not starting with ``_``) of a folder.
 
     Returns ``(name, module)`` pairs. A missing path or a file that fails to import is a
-    :class:`PluginError` with the path and the plugin's own traceback lines.
+    :class:`PluginError` with the path and the plugin's own traceback lines. Imports are
+    serialised by a lock and a module is handed out only after it ran to its end, so
+    hosts built in several threads at once each get the finished module.
     """
+    if not isinstance(path, str | Path):
+        raise PluginError(f"a plugin path is a str or Path, got {type(path).__name__} "
+                          f"{path!r}")
     p = Path(path).expanduser().resolve()
     if p.is_dir():
         files = sorted(f for f in p.glob("*.py") if not f.name.startswith("_"))
@@ -159,20 +256,11 @@ def load_plugin_path(path: str | Path) -> list[tuple[str, ModuleType]]:
     out = []
     for f in files:
         name = _module_name(f)
-        if name in sys.modules:
-            out.append((str(f), sys.modules[name]))
-            continue
-        spec = importlib.util.spec_from_file_location(name, f)
-        if spec is None or spec.loader is None:
-            raise PluginError(f"{f}: not a Python file that can be imported")
-        mod = importlib.util.module_from_spec(spec)
-        sys.modules[name] = mod
-        try:
-            spec.loader.exec_module(mod)
-        except Exception as exc:
-            del sys.modules[name]
-            raise PluginError(f"plugin file {f} failed to import:\n"
-                              f"{_plugin_traceback(exc, f)}") from exc
+        with _IMPORT_LOCK:
+            mod = _LOADED.get(name)
+            if mod is None:
+                mod = _import_file(name, f)
+                _LOADED[name] = mod
         out.append((str(f), mod))
     return out
 
@@ -182,22 +270,38 @@ def _env_paths() -> list[str]:
     return [x for x in raw.split(os.pathsep) if x.strip()]
 
 
+def _as_sources(plugins: Any) -> list[Any]:
+    """``plugins=``: one path or module, or a sequence of them (a str is one path)."""
+    if isinstance(plugins, str | Path | ModuleType):
+        return [plugins]
+    if plugins is None:
+        return []
+    try:
+        return list(plugins)
+    except TypeError:
+        return [plugins]  # one plugin object
+
+
 def make_plugin_manager(
-    plugins: Sequence[str | Path | ModuleType | object] = (),
+    plugins: Sequence[str | Path | ModuleType | object] | str | Path = (),
     *,
     robot_plugins: Sequence[str | Path] = (),
     entry_points: bool | None = None,
     env: bool = True,
     builtins: bool = True,
+    robot_file: str | Path | None = None,
 ) -> pluggy.PluginManager:
     """Build a fresh plugin manager (there is no module-level one).
 
-    ``plugins`` are paths (files or folders) or already imported modules/objects.
-    ``entry_points=None`` loads the ``er_dvlp`` entry points unless
-    ``ER_DVLP_NO_ENTRY_POINTS`` is set to a non-empty value other than ``0``.
+    ``plugins`` are paths (files or folders) or already imported modules/objects; one
+    str or Path is one path. ``entry_points=None`` loads the ``er_dvlp`` entry points
+    unless ``ER_DVLP_NO_ENTRY_POINTS`` is set to a non-empty value other than ``0``.
+    ``robot_file`` names the file whose ``plugins`` field gave ``robot_plugins`` (for
+    the messages).
     """
     pm = pluggy.PluginManager(hookspecs.PROJECT)
     pm.add_hookspecs(hookspecs)
+    origins: dict[str, str] = {}
     if builtins:
         from . import solvers
 
@@ -208,36 +312,55 @@ def make_plugin_manager(
     if entry_points:
         try:
             pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP)
-        except Exception as exc:
+        except KeyboardInterrupt as exc:
+            raise mark_interrupt(exc, f"an installed '{ENTRY_POINT_GROUP}' entry point, "
+                                 "at import") from None
+        except (Exception, SystemExit) as exc:
             raise PluginError(f"an installed '{ENTRY_POINT_GROUP}' entry point failed to load:"
                               f"\n{''.join(traceback.format_exception_only(type(exc), exc))}"
                               "(switch entry points off with --no-entry-points or "
-                              f"{ENV_NO_ENTRY_POINTS}=1)") from exc
-    sources: list[str | Path | ModuleType | object] = list(plugins)
+                              f"{ENV_NO_ENTRY_POINTS}=1)") from None
+        for plug, _dist in pm.list_plugin_distinfo():
+            origins[pm.get_name(plug) or ""] = ENTRY_POINT
+    sources: list[tuple[Any, str | None]] = [(x, None) for x in _as_sources(plugins)]
     if env:
-        sources += _env_paths()
-    sources += list(robot_plugins)
-    for src in sources:
-        if isinstance(src, str | Path):
-            for name, mod in load_plugin_path(src):
-                if pm.is_registered(mod):
-                    continue
-                _register(pm, mod, name)
-                if not pm.get_hookcallers(mod):
-                    pm.unregister(mod)
-                    raise PluginError(
-                        f"plugin file {name} defines no hook: decorate a function "
-                        "`er_register_kinematics(register)` with @er_dvlp.hookimpl "
-                        "(see docs/plugins.md)")
-        else:
-            if not pm.is_registered(src):
-                _register(pm, src, getattr(src, "__name__", None) or repr(src))
+        sources += [(x, f"{ENV_PLUGINS}") for x in _env_paths()]
+    field = f"robot file {robot_file}: field 'plugins'" if robot_file else "the robot's plugins"
+    sources += [(x, field) for x in robot_plugins]
+    for src, where in sources:
+        try:
+            _add_source(pm, src, origins, where)
+        except PluginError as exc:
+            if where is None:
+                raise
+            raise PluginError(f"{where}: entry {str(src)!r}: {exc}") from None
     try:
         pm.check_pending()
     except pluggy.PluginValidationError as exc:
         raise PluginError(f"{exc}; the hook is called er_register_kinematics "
                           "(see docs/hooks.md)") from None
+    pm.er_dvlp_origins = origins  # type: ignore[attr-defined]
     return pm
+
+
+def _add_source(pm: pluggy.PluginManager, src: Any, origins: dict[str, str],
+                where: str | None) -> None:
+    if isinstance(src, str | Path):
+        for name, mod in load_plugin_path(src):
+            if pm.is_registered(mod):
+                continue
+            _register(pm, mod, name)
+            origins[name] = EXPLICIT if where is None else f"{EXPLICIT}:{where}"
+            if not pm.get_hookcallers(mod):
+                pm.unregister(mod)
+                raise PluginError(
+                    f"plugin file {name} defines no hook: decorate a function "
+                    "`er_register_kinematics(register)` with @er_dvlp.hookimpl "
+                    "(see docs/plugins.md)")
+    elif not pm.is_registered(src):
+        name = getattr(src, "__name__", None) or repr(src)
+        _register(pm, src, name)
+        origins[name] = EXPLICIT
 
 
 def _register(pm: pluggy.PluginManager, obj: object, name: str) -> None:
@@ -250,17 +373,34 @@ def _register(pm: pluggy.PluginManager, obj: object, name: str) -> None:
 
 
 def collect(pm: pluggy.PluginManager) -> Registry:
-    """Call every plugin's ``er_register_kinematics`` and return the filled registry."""
+    """Call every plugin's ``er_register_kinematics`` and return the filled registry.
+
+    The registry's notes (an explicit plugin taking a slot from an installed one) are
+    logged once per process on :data:`NOTE_LOGGER`.
+    """
     reg = Registry()
+    origins: dict[str, str] = getattr(pm, "er_dvlp_origins", {})
     hook = pm.hook.er_register_kinematics
     for impl in reversed(hook.get_hookimpls()):  # registration order
         name = impl.plugin_name
         builtin = name.startswith("builtin:")
+        origin = origins.get(name, EXPLICIT)
+        where = origin.partition(":")[2]
+        origin = BUILTIN if builtin else origin.partition(":")[0]
         try:
-            impl.function(register=reg.register_from(name, builtin=builtin))
-        except PluginError:
-            raise
-        except Exception as exc:
-            raise PluginError(f"plugin {name!r}: er_register_kinematics raised "
-                              f"{type(exc).__name__}: {exc}") from exc
+            impl.function(register=reg.register_from(name, builtin=builtin, origin=origin))
+        except PluginError as exc:
+            if not where:
+                raise
+            raise PluginError(f"{where}: {exc}") from None
+        except KeyboardInterrupt as exc:
+            raise mark_interrupt(exc, f"plugin {name!r}, in er_register_kinematics") from None
+        except (Exception, SystemExit) as exc:
+            what = (f"called sys.exit({exc.code!r})" if isinstance(exc, SystemExit) else
+                    f"raised {type(exc).__name__}: {exc}")
+            pre = f"{where}: " if where else ""
+            raise PluginError(f"{pre}plugin {name!r}: er_register_kinematics {what}\n"
+                              f"{short_traceback(exc, skip_first=True, only_trace=True)}"
+                              .rstrip()) from None
+    emit_notes(reg.notes)
     return reg

@@ -404,10 +404,12 @@ def inverse(bTt):
 def inverse_batch(T):
     n = T.shape[0]
     if MODE["m"] == "shape":
-        return np.zeros((n, 1, 5)), np.zeros((n, 1))
+        return np.zeros((n, 1, 5)), np.zeros((n, 1), dtype=int)
     if MODE["m"] == "nan":
-        return np.full((n, 1, 6), np.nan), np.zeros((n, 1))
-    return np.ones((n, 1, 6)), np.zeros((n, 1))
+        return np.full((n, 1, 6), np.nan), np.zeros((n, 1), dtype=int)
+    if MODE["m"] == "float":
+        return np.ones((n, 1, 6)), np.zeros((n, 1))
+    return np.ones((n, 1, 6)), np.zeros((n, 1), dtype=int)
 
 @er.hookimpl
 def er_register_kinematics(register):
@@ -427,4 +429,7 @@ def test_a_plugins_own_batch_path_is_used_and_checked(tmp_path):
         h.inverse(T, number=7)
     mode["m"] = "nan"
     with pytest.raises(er.KinematicsError, match="NaN or inf"):
+        h.inverse(T, number=7)
+    mode["m"] = "float"  # warnings are integer codes, not floats that look like them
+    with pytest.raises(er.KinematicsError, match="integer WARN_"):
         h.inverse(T, number=7)

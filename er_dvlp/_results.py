@@ -1,0 +1,112 @@
+"""What the host returns: :class:`InverseResult` (one per ``host.inverse`` call) and
+:class:`TraceResult` (one per ``host.jog_tcp``). Re-exported by :mod:`er_dvlp.host`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .warnings import Warn
+
+__all__ = ["TRACE_TOL", "InverseResult", "TraceResult"]
+
+Array = NDArray[np.float64]
+
+#: Largest deviation [mm] of a jog's reached TCP points from the commanded ones for
+#: :attr:`TraceResult.passed` (the conformance kit's OK tolerance, 1e-6 mm).
+TRACE_TOL = 1e-6
+
+
+class InverseResult:
+    """What one ``host.inverse`` call returns (read-only attributes).
+
+    ``q``: ``(configs, dofs)`` joint values [rad/mm] (``(N, configs, dofs)`` for a batch),
+    NaN where a configuration is Unreach, Cnfg or No InvKin and left unset;
+    ``warnings``: one :class:`~er_dvlp.Warn` code per configuration (int64); both arrays
+    are read-only (``write=False``). ``messages``: the message-window lines of the call;
+    ``number``/``sub_id``/``name``: what was called; ``labels``: one short name per
+    configuration (the plugin's ``register(..., labels=)``, else ``"cfg 0"`` ..).
+    """
+
+    __slots__ = ("_labels", "_messages", "_name", "_number", "_q", "_sub_id", "_warnings")
+
+    def __init__(self, q: Array, warnings: NDArray[np.int64], messages: tuple[str, ...],
+                 number: int, sub_id: int, name: str, labels: tuple[str, ...] = ()) -> None:
+        q.flags.writeable = False
+        warnings.flags.writeable = False
+        self._q = q
+        self._warnings = warnings
+        self._messages = messages
+        self._number = number
+        self._sub_id = sub_id
+        self._name = name
+        self._labels = labels or tuple(f"cfg {k}" for k in range(q.shape[-2]))
+
+    q = property(lambda self: self._q, doc="joint values [rad/mm], read-only")
+    warnings = property(lambda self: self._warnings, doc="warning codes, read-only")
+    messages = property(lambda self: self._messages, doc="message-window lines")
+    number = property(lambda self: self._number, doc="the slot that answered")
+    sub_id = property(lambda self: self._sub_id, doc="the Sub_ID of the call")
+    name = property(lambda self: self._name, doc="the solver's name")
+    labels = property(lambda self: self._labels, doc="one name per configuration")
+
+    @property
+    def configs(self) -> int:
+        return int(self._q.shape[-2])
+
+    @property
+    def ok(self) -> NDArray[np.bool_]:
+        """True where the configuration is marked OK."""
+        return self._warnings == int(Warn.OK)
+
+    def warning_names(self) -> list[str]:
+        """EASY-ROB's names ("OK", "Unreach", ...) of a single call's warnings."""
+        return [Warn(int(w)).label for w in np.ravel(self._warnings)]
+
+    def __repr__(self) -> str:
+        return (f"InverseResult(number={self._number}, sub_id={self._sub_id}, "
+                f"name={self._name!r}, q.shape={self._q.shape}, "
+                f"warnings={self._warnings.tolist()!r})")
+
+
+@dataclass(frozen=True)
+class TraceResult:
+    """A TCP jog: where the TCP was commanded to go and where it went.
+
+    Rows are steps, the start first: ``targets`` ``(M, 3)`` the commanded TCP points
+    [mm] (start TCP + s * offset); ``points`` ``(M, 3)`` the TCP positions reached, from
+    the forward kinematics of the joints the inverse returned (NaN where a step failed);
+    ``q`` ``(M, dofs)`` those joints (NaN where failed); ``failed``: row indices of the
+    steps whose configuration was not reached (Unreach, Cnfg, No InvKin), skipped;
+    ``config``: the configuration index followed.
+
+    ``deviation``: largest distance [mm] of a reached point from its commanded point;
+    ``straightness``: largest distance [mm] of a reached point from the commanded line;
+    ``drift``: distance [mm] of the last reached point from its commanded point. All
+    ~0 for a correct inverse. ``tol`` [mm]: the tolerance of :attr:`passed`.
+    """
+
+    points: Array
+    q: Array
+    config: int
+    straightness: float
+    drift: float
+    failed: tuple[int, ...] = field(default_factory=tuple)
+    targets: Array = field(default_factory=lambda: np.zeros((0, 3)))
+    deviation: float = 0.0
+    tol: float = TRACE_TOL
+
+    @property
+    def passed(self) -> bool:
+        """True if every step was reached and every reached point lies within ``tol`` of
+        its commanded point (which bounds straightness and drift too)."""
+        return not self.failed and bool(self.deviation <= self.tol)
+
+    @property
+    def reached(self) -> NDArray[np.bool_]:
+        """``(M,)`` True for the rows whose step was reached."""
+        ok = np.ones(len(self.points), dtype=bool)
+        ok[list(self.failed)] = False
+        return ok
