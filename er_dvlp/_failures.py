@@ -35,14 +35,28 @@ def short_traceback(exc: BaseException, *, keep: Callable[[str], bool] | None = 
     sel = [f for f in frames if keep(f.filename)] if keep is not None else []
     if not sel:
         sel = [f for f in frames if not _internal(f.filename)]
+    # runs of one frame (a recursion) become one line and a count
+    runs: list[tuple[traceback.FrameSummary, int]] = []
+    for f in sel:
+        if runs and (runs[-1][0].filename, runs[-1][0].lineno, runs[-1][0].name) == (
+                f.filename, f.lineno, f.name):
+            runs[-1] = (runs[-1][0], runs[-1][1] + 1)
+        else:
+            runs.append((f, 1))
+    shown = runs
+    if len(runs) > MAX_FRAMES:
+        shown = [*runs[:MAX_FRAMES // 2], (None, len(runs) - MAX_FRAMES),  # type: ignore[list-item]
+                 *runs[-(MAX_FRAMES // 2):]]
     lines: list[str] = []
-    if len(sel) > MAX_FRAMES:
-        head, tail = sel[:MAX_FRAMES // 2], sel[-(MAX_FRAMES // 2):]
-        lines += traceback.StackSummary.from_list(head).format()
-        lines.append(f"  ... {len(sel) - len(head) - len(tail)} more frames ...\n")
-        lines += traceback.StackSummary.from_list(tail).format()
-    else:
-        lines += traceback.StackSummary.from_list(sel).format()
+    for f, count in shown:
+        if f is None:
+            lines.append(f"  ... {count} more frames ...\n")
+            continue
+        lines.append(f'  File "{f.filename}", line {f.lineno}, in {f.name}\n')
+        if f.line:
+            lines.append(f"    {f.line.strip()}\n")
+        if count > 1:
+            lines.append(f"  [the same call {count - 1} more times]\n")
     if not only_trace:
         text = "".join(traceback.format_exception_only(type(exc), exc)).rstrip()
         if len(text) > _MAX_TEXT:

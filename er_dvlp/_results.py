@@ -34,8 +34,8 @@ class InverseResult:
 
     def __init__(self, q: Array, warnings: NDArray[np.int64], messages: tuple[str, ...],
                  number: int, sub_id: int, name: str, labels: tuple[str, ...] = ()) -> None:
-        q.flags.writeable = False
-        warnings.flags.writeable = False
+        q.setflags(write=False)
+        warnings.setflags(write=False)
         self._q = q
         self._warnings = warnings
         self._messages = messages

@@ -20,7 +20,7 @@ from ._kernels import load
 from .errors import FrameError
 from .frames import check_frame
 
-__all__ = ["BLOCK", "TARGET_TOL", "as_targets", "check_block"]
+__all__ = ["BLOCK", "TARGET_TOL", "as_targets", "check_block", "check_one"]
 
 Array = NDArray[np.float64]
 
@@ -29,6 +29,23 @@ TARGET_TOL = 1e-6
 #: Targets checked and solved per block in a batch (bounded memory, progress steps).
 BLOCK = 4096
 NAME = "target bTt"
+_KERNELS: list[Any] = []
+
+
+def _kernels() -> list[Any]:
+    k = load("host")
+    _KERNELS[:] = [k.check_targets, k.check_target]
+    return _KERNELS
+
+
+def check_one(T: Array) -> Array:
+    """One frame ``T (4, 4)`` checked into a new read-only array (see :func:`check_block`)."""
+    out = np.empty((4, 4))
+    if (_KERNELS or _kernels())[1](T, TARGET_TOL, out):
+        check_frame(T, NAME, tol=TARGET_TOL)  # raises with what is wrong
+        raise FrameError(f"{NAME}: not a proper frame")  # pragma: no cover - same checks
+    out.setflags(write=False)
+    return out
 
 
 def as_targets(bTt: Any) -> Array:
@@ -61,7 +78,7 @@ def check_block(A: Array, start: int | None = None) -> Array:
     array). A frame that is refused raises :class:`FrameError` saying what is wrong and,
     in a batch (``start`` = index of ``A[0]`` in it), which target."""
     out = np.empty((A.shape[0], 4, 4))
-    bad = load("host").check_targets(A, TARGET_TOL, out)
+    bad = (_KERNELS or _kernels())[0](A, TARGET_TOL, out)
     if bad >= 0:
         try:
             check_frame(A[bad], NAME, tol=TARGET_TOL)  # raises with what is wrong

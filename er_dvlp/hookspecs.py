@@ -50,6 +50,7 @@ class Register(Protocol):
         configs: int,
         forward: ForwardFn | None = None,
         inverse_batch: InverseBatchFn | None = None,
+        labels: Sequence[str] | None = None,
     ) -> None: ...
 
 
@@ -57,14 +58,18 @@ class Register(Protocol):
 def er_register_kinematics(register: Register) -> None:
     """Register kinematics solvers by calling ``register`` once per solver.
 
-    :param register: ``register(slot, name, inverse, configs, forward=None)``
+    :param register: ``register(slot, name, inverse, configs, forward=None,
+        inverse_batch=None, labels=None)``
 
         ``slot``
             The Inverse Kinematic No. the solver answers to. 2..13 are the twelve user
             kinematics ("DLL #1" .. "DLL #12"), solved with the host's forward kinematics.
             A slot from 16 to 99 that no built-in holds (14, 15, 17, 19 are built in)
-            may also bring ``forward``. Two plugins on one slot, or a slot out of range,
-            is a :class:`~er_dvlp.PluginError` naming both plugins.
+            may also bring ``forward``. A plugin given explicitly (``plugins=``,
+            ``--plugins``, ``ER_DVLP_PLUGINS``, a robot file) takes the slot from an
+            installed (entry-point) plugin, with one note naming both; any other two
+            plugins on one slot, or a slot out of range, is a
+            :class:`~er_dvlp.PluginError` naming both plugins.
         ``name``
             The text of the selection list, e.g. ``"DLL #10 Univ-DH-KUKA 6 Achsen"``;
             shown as ``"11 - DLL #10 Univ-DH-KUKA 6 Achsen"``.
@@ -73,8 +78,14 @@ def er_register_kinematics(register: Register) -> None:
             -> TIP, mm) while the ``inq_*`` functions read the robot of the call. Either
             EASY-ROB style: write ``inq_q(k)[:]`` and ``inq_warnings()[k]`` for
             ``k in range(inq_num_configs())`` and return None; or return one
-            ``(q, warning)`` pair per configuration, q in rad/mm. Configurations left
-            untouched keep ``WARN_CNFG`` (not provided).
+            ``(q, warning)`` pair per configuration, q in rad/mm (a list or tuple; an
+            iterator is read up to ``configs + 1`` items). Before the plugin writes,
+            ``inq_q(k)`` holds NaN and ``inq_warnings()[k]`` ``WARN_CNFG`` (not
+            provided): configurations left untouched stay so. A warning is an integer
+            WARN_* code (``int`` or a numpy integer; floats, bools and strings are
+            refused). Joints must be finite for OK, Singular and SWE Exceed; for
+            Unreach, Cnfg and No InvKin they may stay unset (NaN, or ``None`` in a
+            pair), the EASY-ROB idiom.
         ``configs``
             How many configurations the solver computes, 0..8 (8 for a 6-axis arm,
             2 for a SCARA, 1 for a numerical solver).
@@ -85,6 +96,13 @@ def er_register_kinematics(register: Register) -> None:
         ``inverse_batch``
             Optional: a vectorised ``inverse_batch(bTt)`` for ``(N, 4, 4)`` targets
             returning ``q (N, configs, dofs)`` and ``warnings (N, configs)``, called (in
-            the same ``inq_*`` context) when ``host.inverse`` gets a batch; without it the
-            host calls ``inverse`` once per target. The built-in solvers bring one.
+            the same ``inq_*`` context) when ``host.inverse`` gets a batch, one block of
+            at most 4096 targets at a time; ``bTt`` is a read-only copy of the caller's
+            targets, and the warnings must be an integer array. Without it the host
+            calls ``inverse`` once per target. The built-in solvers bring one.
+        ``labels``
+            Optional: one short name per configuration (a list of ``configs`` one-line
+            strings of 1..40 characters, e.g. ``["front elbow up", ...]``), shown by the
+            counterexamples and the ``configs`` picture and stored on the entry and on
+            every result (``.labels``); default ``"cfg 0"``, ``"cfg 1"``, ...
     """

@@ -17,9 +17,19 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._answers import UNSET_OK, check_arrays, check_batch, from_pairs, plugin_failed, who
+from ._answers import (
+    CODE_MAX,
+    CODE_MIN,
+    UNSET_OK,
+    check_arrays,
+    check_batch,
+    from_pairs,
+    plugin_failed,
+    who,
+)
+from ._kernels import load
 from ._results import TRACE_TOL, InverseResult, TraceResult
-from ._targets import BLOCK, TARGET_TOL, as_targets, check_block
+from ._targets import BLOCK, TARGET_TOL, as_targets, check_block, check_one
 from .context import _ACTIVE, KinContext, activate
 from .errors import FrameError, KinematicsError, RangeWarning, RobotFileError
 from .plugins import KinematicsEntry, Registry, collect, make_plugin_manager
@@ -33,8 +43,36 @@ Array = NDArray[np.float64]
 Progress = Callable[[int, int], object]
 _CNFG = int(WARN_CNFG)
 _TWO_PI = 2.0 * math.pi
-# (entry, configs, sub_id, note, labels) of one (number, sub_id) selection
-_Selection = tuple[KinematicsEntry, int, int, "str | None", tuple[str, ...]]
+_F64 = np.dtype(np.float64)
+_BAD_ONE = None
+
+
+def _bad_one() -> Any:
+    global _BAD_ONE
+    _BAD_ONE = load("host").bad_one
+    return _BAD_ONE
+#: Built-ins whose single call is not their batch at N = 1: 14 writes its convergence
+#: line to the message window in its single path only.
+_SINGLE_PATH = frozenset({14})
+
+
+class _Selection:
+    """One (number, sub_id) of a host, resolved once: the entry, what the call asks for,
+    and the reusable KinContexts (a pool: a host used from two threads, or re-entered
+    from a plugin, takes a second one)."""
+
+    __slots__ = ("configs", "e", "labels", "note", "pool", "q0", "sub_id", "via_batch",
+                 "w0")
+
+    def __init__(self, e: KinematicsEntry, configs: int, sub_id: int, note: str | None,
+                 dofs: int) -> None:
+        self.e, self.configs, self.sub_id, self.note = e, configs, sub_id, note
+        self.labels = e.labels[:configs]
+        self.via_batch = e.builtin and e.inverse_batch is not None and \
+            e.slot not in _SINGLE_PATH
+        self.pool: list[KinContext] = []
+        self.q0 = np.full((configs, dofs), np.nan)  # what inq_q(k) holds before the call
+        self.w0 = np.full(configs, _CNFG, dtype=np.int64)
 
 
 def _deg(v: float, rotary: bool) -> str:
@@ -78,7 +116,6 @@ class Host:
         self._rot = self.robot.rotary
         self._lo, self._hi = self.robot.lower, self.robot.upper
         self._selections: dict[tuple[Any, Any], _Selection] = {}
-        self._contexts: dict[tuple[int, int, int], KinContext] = {}
         self._set_q(np.zeros(self._dofs))
         self._trace: list[Array] = []
         self._forward_entry = self._find_forward()
@@ -129,7 +166,7 @@ class Host:
             else:
                 note = (f"robot file asks for {inv.configs} configurations; slot {e.slot} "
                         f"provides {e.configs}")
-        sel = (e, configs, sid, note, e.labels[:configs])
+        sel = _Selection(e, configs, sid, note, self._dofs)
         if (number is None or type(number) is int) and (sub_id is None or type(sub_id) is int):
             self._selections[(number, sub_id)] = sel
         return sel
@@ -259,53 +296,59 @@ class Host:
             and (sub_id is None or type(sub_id) is int)) else None
         if sel is None:
             sel = self._select(number, sub_id)
+        if type(bTt) is np.ndarray and bTt.dtype is _F64 and bTt.shape == (4, 4):
+            return self._one(sel, check_one(bTt))
         A = as_targets(bTt)
         if A.ndim == 2:
-            return self._one(sel, check_block(A[None]))
+            return self._one(sel, check_one(A))
         return self._batch(sel, A, progress)
 
-    def _context(self, e: KinematicsEntry, configs: int, sid: int) -> KinContext:
-        ctx = self._contexts.pop((e.slot, configs, sid), None)
-        if ctx is None:
-            ctx = KinContext(self.robot, self._q, configs, sid, e.slot)
-        else:
-            ctx.q.fill(np.nan)
-            ctx.warnings.fill(_CNFG)
-            ctx.messages = []
+    def _context(self, sel: _Selection) -> KinContext:
+        """A KinContext for one call (or one block), its buffers as before a call."""
+        ctx = sel.pool.pop() if sel.pool else KinContext(
+            self.robot, self._q, sel.configs, sel.sub_id, sel.e.slot)
+        ctx.q = sel.q0.copy()
+        ctx.warnings = sel.w0.copy()
+        ctx.messages = []
         ctx.q_solut = self._qv
         return ctx
 
     def _one(self, sel: _Selection, T: Array) -> InverseResult:
-        e, configs, sid, note, labels = sel
-        ctx = self._context(e, configs, sid)
+        e, configs = sel.e, sel.configs
+        ctx = sel.pool.pop() if sel.pool else KinContext(
+            self.robot, self._q, configs, sel.sub_id, e.slot)
+        ctx.messages = []
+        ctx.q_solut = self._qv
         token = _ACTIVE.set(ctx)
         try:
-            if e.builtin and e.inverse_batch is not None:
-                ans = e.inverse_batch(T)
+            if sel.via_batch:
+                ans = e.inverse_batch(T[None])
             else:
-                T.flags.writeable = False
-                ans = e.inverse(T[0])
+                ctx.q = sel.q0.copy()
+                ctx.warnings = sel.w0.copy()
+                ans = e.inverse(T)
         except (Exception, KeyboardInterrupt, SystemExit) as exc:
             plugin_failed(e, "inverse", exc)
         finally:
             _ACTIVE.reset(token)
-        if e.builtin and e.inverse_batch is not None:
+        if sel.via_batch:
             q3, w2 = ans  # the host's own solvers answer in shape
             q, w = q3[0, :configs], w2[0, :configs]
         else:
             if ans is None:
-                q, w = ctx.q.copy(), ctx.warnings.copy()
+                q, w = ctx.q, ctx.warnings
             else:
                 q, w = from_pairs(e, ans, configs, self._dofs)
-            check_arrays(e, q[None], w[None], "inverse")
-        msgs = tuple(ctx.messages)
-        self._contexts[(e.slot, configs, sid)] = ctx
-        if note:
-            msgs = (note, *msgs)
-        return InverseResult(q, w, msgs, e.slot, sid, e.name, labels)
+            if (_BAD_ONE or _bad_one())(q, w, CODE_MIN, CODE_MAX) >= 0:
+                check_arrays(e, q[None], w[None], "inverse")
+        msgs = tuple(ctx.messages) if ctx.messages else ()
+        sel.pool.append(ctx)
+        if sel.note:
+            msgs = (sel.note, *msgs)
+        return InverseResult(q, w, msgs, e.slot, sel.sub_id, e.name, sel.labels)
 
     def _batch(self, sel: _Selection, A: Array, progress: Progress | None) -> InverseResult:
-        e, configs, sid, note, labels = sel
+        e, configs, sid, note, labels = sel.e, sel.configs, sel.sub_id, sel.note, sel.labels
         n, dofs = A.shape[0], self._dofs
         for s in range(0, n, BLOCK):  # every target is checked before any plugin runs
             check_block(A[s:s + BLOCK], start=s)
@@ -315,7 +358,7 @@ class Host:
         for s in range(0, n, BLOCK):
             blk = check_block(A[s:s + BLOCK], start=s)
             m = blk.shape[0]
-            ctx = self._context(e, configs, sid)
+            ctx = self._context(sel)
             token = _ACTIVE.set(ctx)
             try:
                 if e.inverse_batch is not None:
@@ -332,7 +375,7 @@ class Host:
             finally:
                 _ACTIVE.reset(token)
             msgs += ctx.messages
-            self._contexts[(e.slot, configs, sid)] = ctx
+            sel.pool.append(ctx)
             if progress is not None:
                 progress(s + m, n)
         return InverseResult(q, w, tuple(msgs), e.slot, sid, e.name, labels)
