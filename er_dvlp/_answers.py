@@ -67,10 +67,12 @@ def _is_code(x: Any) -> bool:
     return isinstance(x, int | np.integer) and not isinstance(x, bool | np.bool_)
 
 
-def from_pairs(e: KinematicsEntry, ans: Any, configs: int, dofs: int
+def from_pairs(e: KinematicsEntry, ans: Any, configs: int, dofs: int,
+               q: Array | None = None, w: NDArray[np.int64] | None = None
                ) -> tuple[Array, NDArray[np.int64]]:
-    """``(q (configs, dofs), warnings (configs,))`` from a plugin's returned pairs. An
-    iterator is read up to the registered configurations + 1 items, no further."""
+    """``(q (configs, dofs), warnings (configs,))`` from a plugin's returned pairs, written
+    into ``q`` and ``w`` if given (rows of a batch's result). An iterator is read up to
+    the registered configurations + 1 items, no further."""
     if isinstance(ans, Mapping | Set | str | bytes) or not hasattr(ans, "__iter__"):
         raise KinematicsError(f"{who(e)}: inverse returned {type(ans).__name__}; return None "
                               "(EASY-ROB style) or a list of (q, warning) pairs, one per "
@@ -85,8 +87,9 @@ def from_pairs(e: KinematicsEntry, ans: Any, configs: int, dofs: int
     if len(pairs) > e.configs:
         raise KinematicsError(f"{who(e)}: returned more than the {e.configs} configurations "
                               f"it registered (configs={e.configs})")
-    q = np.empty((configs, dofs))
-    w = np.empty(configs, dtype=np.int64)
+    if q is None or w is None:
+        q = np.empty((configs, dofs))
+        w = np.empty(configs, dtype=np.int64)
     for k in range(configs):
         p = pairs[k]
         try:

@@ -398,7 +398,7 @@ class Host:
                 q[i] = cq
                 w[i] = cw
             else:
-                q[i], w[i] = from_pairs(e, ans, configs, dofs)
+                from_pairs(e, ans, configs, dofs, q[i], w[i])
 
     # --- TCP jog and trace -------------------------------------------------------
     def _config_of_current(self, number: int | None) -> int:

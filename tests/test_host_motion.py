@@ -180,7 +180,7 @@ def test_a_correct_jog_passes_and_carries_its_commanded_points(pallet):
     tr = pallet.jog_tcp(100.0, -50.0, 30.0, steps=10)
     assert tr.targets.shape == tr.points.shape == (11, 3)
     np.testing.assert_allclose(tr.targets[0], start)
-    np.testing.assert_allclose(tr.targets[-1], start + [100.0, -50.0, 30.0], atol=1e-9)
+    np.testing.assert_allclose(tr.targets[-1], start + np.array([100.0, -50.0, 30.0]), atol=1e-9)
     np.testing.assert_allclose(tr.targets[5], start + 0.5 * np.array([100.0, -50.0, 30.0]),
                                atol=1e-9)
     assert tr.passed and tr.deviation < 1e-9 and tr.tol == TRACE_TOL

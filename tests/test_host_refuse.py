@@ -63,7 +63,7 @@ def test_integer_warnings_of_any_integer_type_are_accepted(bad, w):
 def test_warnings_in_a_batch_answer_must_be_an_integer_array(bad):
     h, mod = bad
     mod.MODE["m"] = "batch-bool"
-    with pytest.raises(er.KinematicsError, match="slot 7.*integer WARN_"):
+    with pytest.raises(er.KinematicsError, match=r"slot 7.*integer WARN_"):
         h.inverse(np.stack([np.eye(4)] * 3), number=7)
     mod.MODE["m"] = "ok"
     assert h.inverse(np.stack([np.eye(4)] * 3), number=7).q.shape == (3, 2, 6)
