@@ -29,7 +29,7 @@ from ._answers import (
 )
 from ._kernels import load
 from ._results import TRACE_TOL, InverseResult, TraceResult
-from ._targets import BLOCK, TARGET_TOL, as_targets, check_block, check_one
+from ._targets import _KERNELS, BLOCK, TARGET_TOL, _kernels, as_targets, check_block, check_one
 from .context import _ACTIVE, KinContext, activate
 from .errors import FrameError, KinematicsError, RangeWarning, RobotFileError
 from .plugins import KinematicsEntry, Registry, collect, make_plugin_manager
@@ -297,7 +297,10 @@ class Host:
         if sel is None:
             sel = self._select(number, sub_id)
         if type(bTt) is np.ndarray and bTt.dtype is _F64 and bTt.shape == (4, 4):
-            return self._one(sel, check_one(bTt))
+            T = np.empty((4, 4))  # the common case, inline: one kernel call
+            if (_KERNELS or _kernels())[1](bTt, TARGET_TOL, T):
+                check_one(bTt)  # raises with what is wrong
+            return self._one(sel, T)
         A = as_targets(bTt)
         if A.ndim == 2:
             return self._one(sel, check_one(A))
@@ -326,6 +329,7 @@ class Host:
             else:
                 ctx.q = sel.q0.copy()
                 ctx.warnings = sel.w0.copy()
+                T.setflags(write=False)  # the plugin's own copy, read-only
                 ans = e.inverse(T)
         except (Exception, KeyboardInterrupt, SystemExit) as exc:
             plugin_failed(e, "inverse", exc)

@@ -361,6 +361,12 @@ def _add_source(pm: pluggy.PluginManager, src: Any, origins: dict[str, str],
         name = getattr(src, "__name__", None) or repr(src)
         _register(pm, src, name)
         origins[name] = EXPLICIT
+        if not pm.get_hookcallers(src):
+            pm.unregister(src)
+            raise PluginError(
+                f"plugin {name!r} ({type(src).__name__}) defines no hook: give a plugin "
+                "file or folder (str or Path), or a module with an @er_dvlp.hookimpl "
+                "`er_register_kinematics(register)`")
 
 
 def _register(pm: pluggy.PluginManager, obj: object, name: str) -> None:

@@ -92,3 +92,17 @@ def test_rob_kin_chk_travel_range_uses_the_active_robot():
         assert not ok
         _, ok = er.rob_kin_chk_travel_range(np.zeros((3, 6)))
         assert ok.shape == (3,) and ok.all()
+
+
+def test_read_only_arrays_cannot_be_made_writable_nor_change_their_source():
+    mine = np.full(6, 0.1)
+    with er.activate(KR_U, q_solut=mine):
+        for a in (er.inq_q_solut(), er.inq_tTw(), er.inq_bT0()):
+            with pytest.raises(ValueError):
+                a.setflags(write=True)
+        assert er.inq_q(0).flags.writeable and np.isnan(er.inq_q(0)).all()
+    mine[0] = 5.0  # the caller's array is the caller's: the context holds a copy
+    with er.activate(KR_U, q_solut=mine) as ctx:
+        mine[1] = 7.0
+        assert ctx.q_solut[1] == 0.1 and ctx.q_solut[0] == 5.0
+    np.testing.assert_array_equal(KR_U.tool, er.load_robot(ROBOTS / "kr125_universal.toml").tool)

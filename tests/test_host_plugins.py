@@ -156,3 +156,27 @@ def test_bad_labels_are_plugin_errors(tmp_path, labels, says):
     with pytest.raises(er.PluginError, match=says) as info:
         er.Host(KR_U, plugins=[p], entry_points=False)
     assert "badlab.py" in str(info.value)
+
+
+def test_a_module_given_alone_is_one_plugin_and_an_object_without_hooks_is_refused(tmp_path):
+    mod = er.Host(KR_U, plugins=[write(tmp_path, "m5.py", SLOT10.format(slot=5, extra=""))],
+                  entry_points=False).entry(5).inverse.__module__
+    import sys
+
+    h = er.Host(KR_U, plugins=sys.modules[mod], entry_points=False)
+    assert h.entry(5).name == "DLL #9 mine"
+    with pytest.raises(er.PluginError, match="defines no hook"):
+        er.Host(KR_U, plugins=[42], entry_points=False)
+
+
+def test_the_cli_shows_the_note_on_stderr_once(tmp_path):
+    import subprocess
+    import sys
+
+    mine = write(tmp_path, "mine.py", SLOT10.format(slot=10, extra=""))
+    env = {k: v for k, v in __import__("os").environ.items() if not k.startswith("ER_DVLP")}
+    p = subprocess.run([sys.executable, "-m", "er_dvlp", "kinematics", "--robot", str(KR_U),
+                        "--plugins", str(mine)], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    assert p.stderr.count("takes the slot from the installed plugin") == 1, p.stderr
+    assert "DLL #9 mine" in p.stdout and "Traceback" not in p.stderr
