@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import os
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from types import ModuleType
 from typing import Any, Literal
@@ -17,20 +17,11 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._answers import (
-    CODE_MAX,
-    CODE_MIN,
-    UNSET_OK,
-    check_arrays,
-    check_batch,
-    from_pairs,
-    plugin_failed,
-    who,
-)
-from ._kernels import load
+from ._answers import UNSET_OK, plugin_failed, who
+from ._calls import Progress, Selection, call_batch, call_one
 from ._results import TRACE_TOL, InverseResult, TraceResult
-from ._targets import _KERNELS, BLOCK, TARGET_TOL, _kernels, as_targets, check_block, check_one
-from .context import _ACTIVE, KinContext, activate
+from ._targets import _KERNELS, BLOCK, TARGET_TOL, _kernels, as_targets, check_one
+from .context import activate
 from .errors import FrameError, KinematicsError, RangeWarning, RobotFileError
 from .plugins import KinematicsEntry, Registry, collect, make_plugin_manager
 from .robot import Robot, load_robot
@@ -40,39 +31,8 @@ __all__ = ["BLOCK", "TARGET_TOL", "TRACE_TOL", "UNSET_OK", "Host", "InverseResul
            "TraceResult"]
 
 Array = NDArray[np.float64]
-Progress = Callable[[int, int], object]
-_CNFG = int(WARN_CNFG)
 _TWO_PI = 2.0 * math.pi
 _F64 = np.dtype(np.float64)
-_BAD_ONE = None
-
-
-def _bad_one() -> Any:
-    global _BAD_ONE
-    _BAD_ONE = load("host").bad_one
-    return _BAD_ONE
-#: Built-ins whose single call is not their batch at N = 1: 14 writes its convergence
-#: line to the message window in its single path only.
-_SINGLE_PATH = frozenset({14})
-
-
-class _Selection:
-    """One (number, sub_id) of a host, resolved once: the entry, what the call asks for,
-    and the reusable KinContexts (a pool: a host used from two threads, or re-entered
-    from a plugin, takes a second one)."""
-
-    __slots__ = ("configs", "e", "labels", "note", "pool", "q0", "sub_id", "via_batch",
-                 "w0")
-
-    def __init__(self, e: KinematicsEntry, configs: int, sub_id: int, note: str | None,
-                 dofs: int) -> None:
-        self.e, self.configs, self.sub_id, self.note = e, configs, sub_id, note
-        self.labels = e.labels[:configs]
-        self.via_batch = e.builtin and e.inverse_batch is not None and \
-            e.slot not in _SINGLE_PATH
-        self.pool: list[KinContext] = []
-        self.q0 = np.full((configs, dofs), np.nan)  # what inq_q(k) holds before the call
-        self.w0 = np.full(configs, _CNFG, dtype=np.int64)
 
 
 def _deg(v: float, rotary: bool) -> str:
@@ -115,7 +75,7 @@ class Host:
         self._dofs = self.robot.dofs
         self._rot = self.robot.rotary
         self._lo, self._hi = self.robot.lower, self.robot.upper
-        self._selections: dict[tuple[Any, Any], _Selection] = {}
+        self._selections: dict[tuple[Any, Any], Selection] = {}
         self._set_q(np.zeros(self._dofs))
         self._trace: list[Array] = []
         self._forward_entry = self._find_forward()
@@ -146,7 +106,7 @@ class Host:
                 "that provides it with plugins= / --plugins PATH or ER_DVLP_PLUGINS")
         return e
 
-    def _select(self, number: Any, sub_id: Any) -> _Selection:
+    def _select(self, number: Any, sub_id: Any) -> Selection:
         e = self.entry(number)
         inv = self.robot.inverse
         selected = inv is not None and inv.number == e.slot
@@ -166,7 +126,7 @@ class Host:
             else:
                 note = (f"robot file asks for {inv.configs} configurations; slot {e.slot} "
                         f"provides {e.configs}")
-        sel = _Selection(e, configs, sid, note, self._dofs)
+        sel = Selection(e, configs, sid, note, self._dofs)
         if (number is None or type(number) is int) and (sub_id is None or type(sub_id) is int):
             self._selections[(number, sub_id)] = sel
         return sel
@@ -300,109 +260,11 @@ class Host:
             T = np.empty((4, 4))  # the common case, inline: one kernel call
             if (_KERNELS or _kernels())[1](bTt, TARGET_TOL, T):
                 check_one(bTt)  # raises with what is wrong
-            return self._one(sel, T)
+            return call_one(self, sel, T)
         A = as_targets(bTt)
         if A.ndim == 2:
-            return self._one(sel, check_one(A))
-        return self._batch(sel, A, progress)
-
-    def _context(self, sel: _Selection) -> KinContext:
-        """A KinContext for one call (or one block), its buffers as before a call."""
-        ctx = sel.pool.pop() if sel.pool else KinContext(
-            self.robot, self._q, sel.configs, sel.sub_id, sel.e.slot)
-        ctx.q = sel.q0.copy()
-        ctx.warnings = sel.w0.copy()
-        ctx.messages = []
-        ctx.q_solut = self._qv
-        return ctx
-
-    def _one(self, sel: _Selection, T: Array) -> InverseResult:
-        e, configs = sel.e, sel.configs
-        ctx = sel.pool.pop() if sel.pool else KinContext(
-            self.robot, self._q, configs, sel.sub_id, e.slot)
-        ctx.messages = []
-        ctx.q_solut = self._qv
-        token = _ACTIVE.set(ctx)
-        try:
-            if sel.via_batch:
-                ans = e.inverse_batch(T[None])
-            else:
-                ctx.q = sel.q0.copy()
-                ctx.warnings = sel.w0.copy()
-                T.setflags(write=False)  # the plugin's own copy, read-only
-                ans = e.inverse(T)
-        except (Exception, KeyboardInterrupt, SystemExit) as exc:
-            plugin_failed(e, "inverse", exc)
-        finally:
-            _ACTIVE.reset(token)
-        if sel.via_batch:
-            q3, w2 = ans  # the host's own solvers answer in shape
-            q, w = q3[0, :configs], w2[0, :configs]
-        else:
-            if ans is None:
-                q, w = ctx.q, ctx.warnings
-            else:
-                q, w = from_pairs(e, ans, configs, self._dofs)
-            if (_BAD_ONE or _bad_one())(q, w, CODE_MIN, CODE_MAX) >= 0:
-                check_arrays(e, q[None], w[None], "inverse")
-        msgs = tuple(ctx.messages) if ctx.messages else ()
-        sel.pool.append(ctx)
-        if sel.note:
-            msgs = (sel.note, *msgs)
-        return InverseResult(q, w, msgs, e.slot, sel.sub_id, e.name, sel.labels)
-
-    def _batch(self, sel: _Selection, A: Array, progress: Progress | None) -> InverseResult:
-        e, configs, sid, note, labels = sel.e, sel.configs, sel.sub_id, sel.note, sel.labels
-        n, dofs = A.shape[0], self._dofs
-        for s in range(0, n, BLOCK):  # every target is checked before any plugin runs
-            check_block(A[s:s + BLOCK], start=s)
-        q = np.empty((n, configs, dofs))
-        w = np.empty((n, configs), dtype=np.int64)
-        msgs: list[str] = [note] if note else []
-        for s in range(0, n, BLOCK):
-            blk = check_block(A[s:s + BLOCK], start=s)
-            m = blk.shape[0]
-            ctx = self._context(sel)
-            token = _ACTIVE.set(ctx)
-            try:
-                if e.inverse_batch is not None:
-                    if not e.builtin:
-                        blk.flags.writeable = False  # a read-only copy of the caller's
-                    try:
-                        ans = e.inverse_batch(blk)
-                    except (Exception, KeyboardInterrupt, SystemExit) as exc:
-                        plugin_failed(e, "inverse_batch", exc)
-                    q[s:s + m], w[s:s + m] = check_batch(e, ans, m, configs, dofs, s)
-                else:
-                    self._per_target(e, ctx, blk, q[s:s + m], w[s:s + m])
-                    check_arrays(e, q[s:s + m], w[s:s + m], "inverse", s)
-            finally:
-                _ACTIVE.reset(token)
-            msgs += ctx.messages
-            sel.pool.append(ctx)
-            if progress is not None:
-                progress(s + m, n)
-        return InverseResult(q, w, tuple(msgs), e.slot, sid, e.name, labels)
-
-    def _per_target(self, e: KinematicsEntry, ctx: KinContext, blk: Array, q: Array,
-                    w: NDArray[np.int64]) -> None:
-        """A user plugin solves one target per call: call it for each row of ``blk``."""
-        blk.flags.writeable = False
-        configs, dofs, nan = ctx.configs, self._dofs, np.nan
-        cq, cw, inverse = ctx.q, ctx.warnings, e.inverse
-        for i in range(blk.shape[0]):
-            if i:
-                cq.fill(nan)
-                cw.fill(_CNFG)
-            try:
-                ans = inverse(blk[i])
-            except (Exception, KeyboardInterrupt, SystemExit) as exc:
-                plugin_failed(e, "inverse", exc)
-            if ans is None:
-                q[i] = cq
-                w[i] = cw
-            else:
-                from_pairs(e, ans, configs, dofs, q[i], w[i])
+            return call_one(self, sel, check_one(A))
+        return call_batch(self, sel, A, progress)
 
     # --- TCP jog and trace -------------------------------------------------------
     def _config_of_current(self, number: int | None) -> int:

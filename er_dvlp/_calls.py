@@ -1,0 +1,164 @@
+"""How the host calls a solver: one target or a batch in blocks, the answers checked
+(private to :mod:`er_dvlp.host`)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._answers import CODE_MAX, CODE_MIN, check_arrays, check_batch, from_pairs, plugin_failed
+from ._kernels import load
+from ._results import InverseResult
+from ._targets import BLOCK, check_block
+from .context import _ACTIVE, KinContext
+from .plugins import KinematicsEntry
+from .warnings import WARN_CNFG
+
+if TYPE_CHECKING:
+    from .host import Host
+
+__all__ = ["Selection", "call_batch", "call_one"]
+
+Array = NDArray[np.float64]
+Progress = Callable[[int, int], object]
+_CNFG = int(WARN_CNFG)
+_BAD_ONE = None
+
+
+def _bad_one() -> Any:
+    global _BAD_ONE
+    _BAD_ONE = load("host").bad_one
+    return _BAD_ONE
+
+
+#: Built-ins whose single call is not their batch at N = 1: 14 writes its convergence
+#: line to the message window in its single path only.
+_SINGLE_PATH = frozenset({14})
+
+
+class Selection:
+    """One (number, sub_id) of a host, resolved once: the entry, what the call asks for,
+    and the reusable KinContexts (a pool: a host used from two threads, or re-entered
+    from a plugin, takes a second one)."""
+
+    __slots__ = ("configs", "e", "labels", "note", "pool", "q0", "sub_id", "via_batch",
+                 "w0")
+
+    def __init__(self, e: KinematicsEntry, configs: int, sub_id: int, note: str | None,
+                 dofs: int) -> None:
+        self.e, self.configs, self.sub_id, self.note = e, configs, sub_id, note
+        self.labels = e.labels[:configs]
+        self.via_batch = e.builtin and e.inverse_batch is not None and \
+            e.slot not in _SINGLE_PATH
+        self.pool: list[KinContext] = []
+        self.q0 = np.full((configs, dofs), np.nan)  # what inq_q(k) holds before the call
+        self.w0 = np.full(configs, _CNFG, dtype=np.int64)
+
+
+def context(host: Host, sel: Selection) -> KinContext:
+    """A KinContext for one call (or one block), its buffers as before a call."""
+    ctx = sel.pool.pop() if sel.pool else KinContext(
+        host.robot, host._q, sel.configs, sel.sub_id, sel.e.slot)
+    ctx.q = sel.q0.copy()
+    ctx.warnings = sel.w0.copy()
+    ctx.messages = []
+    ctx.q_solut = host._qv
+    return ctx
+
+
+def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
+    """One checked target ``T (4, 4)`` through the selection's solver."""
+    e, configs = sel.e, sel.configs
+    ctx = sel.pool.pop() if sel.pool else KinContext(
+        host.robot, host._q, configs, sel.sub_id, e.slot)
+    ctx.messages = []
+    ctx.q_solut = host._qv
+    token = _ACTIVE.set(ctx)
+    try:
+        if sel.via_batch:
+            ans = e.inverse_batch(T[None])
+        else:
+            ctx.q = sel.q0.copy()
+            ctx.warnings = sel.w0.copy()
+            T.setflags(write=False)  # the plugin's own copy, read-only
+            ans = e.inverse(T)
+    except (Exception, KeyboardInterrupt, SystemExit) as exc:
+        plugin_failed(e, "inverse", exc)
+    finally:
+        _ACTIVE.reset(token)
+    if sel.via_batch:
+        q3, w2 = ans  # the host's own solvers answer in shape
+        q, w = q3[0, :configs], w2[0, :configs]
+    else:
+        if ans is None:
+            q, w = ctx.q, ctx.warnings
+        else:
+            q, w = from_pairs(e, ans, configs, host._dofs)
+        if (_BAD_ONE or _bad_one())(q, w, CODE_MIN, CODE_MAX) >= 0:
+            check_arrays(e, q[None], w[None], "inverse")
+    msgs = tuple(ctx.messages) if ctx.messages else ()
+    sel.pool.append(ctx)
+    if sel.note:
+        msgs = (sel.note, *msgs)
+    return InverseResult(q, w, msgs, e.slot, sel.sub_id, e.name, sel.labels)
+
+
+def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
+               ) -> InverseResult:
+    """A batch ``A (N, 4, 4)``: checked whole first, then solved in blocks."""
+    e, configs, sid, note, labels = sel.e, sel.configs, sel.sub_id, sel.note, sel.labels
+    n, dofs = A.shape[0], host._dofs
+    for s in range(0, n, BLOCK):  # every target is checked before any plugin runs
+        check_block(A[s:s + BLOCK], start=s)
+    q = np.empty((n, configs, dofs))
+    w = np.empty((n, configs), dtype=np.int64)
+    msgs: list[str] = [note] if note else []
+    for s in range(0, n, BLOCK):
+        blk = check_block(A[s:s + BLOCK], start=s)
+        m = blk.shape[0]
+        ctx = context(host, sel)
+        token = _ACTIVE.set(ctx)
+        try:
+            if e.inverse_batch is not None:
+                if not e.builtin:
+                    blk.flags.writeable = False  # a read-only copy of the caller's
+                try:
+                    ans = e.inverse_batch(blk)
+                except (Exception, KeyboardInterrupt, SystemExit) as exc:
+                    plugin_failed(e, "inverse_batch", exc)
+                q[s:s + m], w[s:s + m] = check_batch(e, ans, m, configs, dofs, s)
+            else:
+                _per_target(host, e, ctx, blk, q[s:s + m], w[s:s + m])
+                check_arrays(e, q[s:s + m], w[s:s + m], "inverse", s)
+        finally:
+            _ACTIVE.reset(token)
+        msgs += ctx.messages
+        sel.pool.append(ctx)
+        if progress is not None:
+            progress(s + m, n)
+    return InverseResult(q, w, tuple(msgs), e.slot, sid, e.name, labels)
+
+
+def _per_target(host: Host, e: KinematicsEntry, ctx: KinContext, blk: Array, q: Array,
+                w: NDArray[np.int64]) -> None:
+    """A user plugin solves one target per call: call it for each row of ``blk``."""
+    blk.flags.writeable = False
+    configs, dofs, nan = ctx.configs, host._dofs, np.nan
+    cq, cw, inverse = ctx.q, ctx.warnings, e.inverse
+    for i in range(blk.shape[0]):
+        if i:
+            cq.fill(nan)
+            cw.fill(_CNFG)
+        try:
+            ans = inverse(blk[i])
+        except (Exception, KeyboardInterrupt, SystemExit) as exc:
+            plugin_failed(e, "inverse", exc)
+        if ans is None:
+            q[i] = cq
+            w[i] = cw
+        else:
+            from_pairs(e, ans, configs, dofs, q[i], w[i])
+
