@@ -197,7 +197,10 @@ class Host:
 
     # --- forward kinematics ------------------------------------------------------
     def _warn_far(self, q: ArrayLike) -> None:
-        a = np.asarray(q, dtype=np.float64)
+        try:
+            a = np.asarray(q, dtype=np.float64)
+        except (TypeError, ValueError):
+            return  # the forward kinematics says what is wrong
         if a.ndim == 0 or a.shape[-1] != self._dofs:
             return  # the forward kinematics says what is wrong
         far = self._rot & ((a < self._lo - _TWO_PI) | (a > self._hi + _TWO_PI))
