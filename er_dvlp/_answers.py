@@ -73,14 +73,17 @@ def from_pairs(e: KinematicsEntry, ans: Any, configs: int, dofs: int,
     """``(q (configs, dofs), warnings (configs,))`` from a plugin's returned pairs, written
     into ``q`` and ``w`` if given (rows of a batch's result). An iterator is read up to
     the registered configurations + 1 items, no further."""
-    if isinstance(ans, Mapping | Set | str | bytes) or not hasattr(ans, "__iter__"):
-        raise KinematicsError(f"{who(e)}: inverse returned {type(ans).__name__}; return None "
-                              "(EASY-ROB style) or a list of (q, warning) pairs, one per "
-                              "configuration")
-    try:
-        pairs = list(islice(iter(ans), e.configs + 1))
-    except (Exception, KeyboardInterrupt, SystemExit) as exc:
-        plugin_failed(e, "inverse (reading its answer)", exc)
+    if type(ans) is list or type(ans) is tuple:
+        pairs = ans
+    else:
+        if isinstance(ans, Mapping | Set | str | bytes) or not hasattr(ans, "__iter__"):
+            raise KinematicsError(f"{who(e)}: inverse returned {type(ans).__name__}; return "
+                                  "None (EASY-ROB style) or a list of (q, warning) pairs, one "
+                                  "per configuration")
+        try:
+            pairs = list(islice(iter(ans), e.configs + 1))
+        except (Exception, KeyboardInterrupt, SystemExit) as exc:
+            plugin_failed(e, "inverse (reading its answer)", exc)
     if len(pairs) < configs:
         raise KinematicsError(f"{who(e)}: returned {len(pairs)} configurations, "
                               f"{configs} expected")
@@ -97,7 +100,7 @@ def from_pairs(e: KinematicsEntry, ans: Any, configs: int, dofs: int,
         except (TypeError, ValueError):
             raise KinematicsError(f"{who(e)}: configuration {k} is not a (q, warning) pair "
                                   f"with q of {dofs} values: {p!r}") from None
-        if not _is_code(wk):
+        if type(wk) is not int and not _is_code(wk):
             raise KinematicsError(f"{who(e)}: configuration {k} has warning {wk!r} "
                                   f"({type(wk).__name__}); a warning is an integer WARN_* "
                                   "code (WARN_OK, WARN_UNREACH, ...)")

@@ -96,7 +96,7 @@ def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
         if ans is None:
             q, w = ctx.q, ctx.warnings
         else:
-            q, w = from_pairs(e, ans, configs, host._dofs)
+            q, w = from_pairs(e, ans, configs, host._dofs, ctx.q, ctx.warnings)
         if (_BAD_ONE or _bad_one())(q, w, CODE_MIN, CODE_MAX) >= 0:
             check_arrays(e, q[None], w[None], "inverse")
     msgs = tuple(ctx.messages) if ctx.messages else ()
