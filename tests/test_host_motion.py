@@ -108,32 +108,20 @@ def test_a_bad_target_in_a_late_block_is_refused_before_any_solving(tmp_path):
     assert calls == []
 
 
-def test_batch_memory_stays_within_twice_the_result(tmp_path):
-    p = tmp_path / "zeros.py"
-    p.write_text(textwrap.dedent('''
-        import numpy as np
-        import er_dvlp as er
-        def inverse(bTt):
-            return None
-        def inverse_batch(T):
-            return np.zeros((len(T), 8, 6)), np.zeros((len(T), 8), dtype=np.int64)
-        @er.hookimpl
-        def er_register_kinematics(register):
-            register(slot=5, name="DLL #4 zeros", inverse=inverse, configs=8,
-                     inverse_batch=inverse_batch)
-    '''))
-    h = er.Host(KR_U, plugins=[p], entry_points=False)
-    n = 20 * BLOCK
-    T = np.broadcast_to(np.eye(4), (n, 4, 4)).copy()
-    h.inverse(T[:10], number=5)  # compile and warm up
-    result = n * 8 * 6 * 8 + n * 8 * 8
+def test_batch_memory_stays_within_twice_the_result():
+    scara = er.Host(ROBOTS / "sr6_universal.toml", entry_points=False)
+    n = 16 * BLOCK
+    rng = np.random.default_rng(11)
+    T = scara.forward(rng.uniform(scara.robot.lower, scara.robot.upper, (n, 4)))
+    scara.inverse(T[:10], number=19)  # compile and warm up
+    result = n * 2 * 4 * 8 + n * 2 * 8  # q float64 (n, 2, 4), warnings int64 (n, 2)
     tracemalloc.start()
     try:
-        res = h.inverse(T, number=5)
+        res = scara.inverse(T, number=19)
         _, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()
-    assert res.q.shape == (n, 8, 6)
+    assert res.q.shape == (n, 2, 4) and (res.warnings == er.WARN_OK).any()
     assert peak <= 2 * result, (peak, result)
 
 
