@@ -280,3 +280,16 @@ def test_complex_and_non_numeric_targets_are_frame_errors(target, says):
     with pytest.raises(er.FrameError, match=says):
         h.inverse(target, number=17)
     assert h.inverse(np.eye(4).astype(int).tolist(), number=17).configs == 8
+
+
+def test_sys_exit_in_the_registration_hook_is_a_plugin_error(tmp_path):
+    p = write(tmp_path, "exit_hook.py", """
+        import sys
+        import er_dvlp as er
+
+        @er.hookimpl
+        def er_register_kinematics(register):
+            sys.exit("bye")
+    """)
+    with pytest.raises(er.PluginError, match=r"exit_hook\.py.*sys\.exit\('bye'\)"):
+        er.Host(KR_U, plugins=[p], entry_points=False)
