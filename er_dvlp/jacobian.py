@@ -4,7 +4,8 @@
 value) and wx wy wz (angular velocity, rad per unit), all in base coordinates. For
 joint i with unit axis w_i through o_i (base coordinates, before its motion):
 rotary ``[w_i x (p_tip - o_i); w_i]``, prismatic ``[w_i; 0]``, times the joint
-direction because ``theta = direction * q - offset``.
+direction because ``theta = direction * q - offset``. The Jacobian comes from the same
+compiled chain kernel as the forward kinematics (er_dvlp/_kernels/chain.py).
 """
 
 from __future__ import annotations
@@ -31,24 +32,14 @@ Array = NDArray[np.float64]
 
 def geometric_jacobian(robot: Robot, q: ArrayLike) -> Array:
     """The TIP's geometric Jacobian ``(..., 6, dofs)`` in base coordinates."""
-    return forward_and_jacobian(robot, q)[1]
+    return robot.jacobian(q)
 
 
 def forward_and_jacobian(robot: Robot, q: ArrayLike) -> tuple[Array, Array]:
-    """TIP frames ``(..., 4, 4)`` and Jacobians ``(..., 6, dofs)`` from one chain run."""
-    tip, before = robot._chain(q, frames=True)
-    assert before is not None
-    axis = np.array(robot._axis)  # type: ignore[attr-defined]
-    idx = np.arange(robot.dofs)
-    cols = np.swapaxes(before[..., :3, :3], -1, -2)  # (..., dofs, column, row)
-    w = cols[..., idx, axis, :]  # (..., dofs, 3): each joint's motion axis
-    o = before[..., :3, 3]  # (..., dofs, 3)
-    p = tip[..., None, :3, 3]
-    rot = robot._rot  # type: ignore[attr-defined]
-    lin = np.where(rot[:, None], np.cross(w, p - o), w)
-    ang = np.where(rot[:, None], w, 0.0)
-    J = np.concatenate([lin, ang], axis=-1) * robot.directions[:, None]
-    return tip, np.swapaxes(J, -1, -2)
+    """TIP frames ``(..., 4, 4)`` and Jacobians ``(..., 6, dofs)`` from one chain run
+    (the compiled chain kernel; NaN for a joint vector with an inf or NaN entry)."""
+    tip, _, J = robot._kernel(q, False, True)  # type: ignore[attr-defined]
+    return tip, J
 
 
 def cartesian_velocity(J: ArrayLike, dq: ArrayLike) -> Array:

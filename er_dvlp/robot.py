@@ -6,9 +6,12 @@ related as in EASY-ROB: ``q = direction * (theta + offset)``, so
 ``theta = direction * q - offset``. For a DH joint the table's theta (R) or d (T) is
 added on top of theta.
 
-Every description is reduced to one chain form: joint i contributes
+Every description is reduced to one chain form: start at ``base @ pre`` (``pre`` a
+constant frame, the identity for today's descriptions), then joint i contributes
 ``Motion_i(m_i) @ Post_i`` with ``m_i = theta_i + bias_i``, where ``Motion_i`` is a
-rotation or translation about x, y or z and ``Post_i`` is constant.
+rotation or translation about x, y or z and ``Post_i`` is constant. The forward
+kinematics, link frames and Jacobian run in one compiled kernel on these arrays
+(er_dvlp/_kernels/chain.py, numba imported on first use).
 """
 
 from __future__ import annotations
@@ -23,12 +26,14 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._kernels import load
 from .errors import FrameError, KinematicsError, RobotFileError
 from .frames import RAD, rob_kin_rot, trans, xyzabc_to_frame
 
 __all__ = ["DHParams", "InverseSelection", "Joint", "Robot", "load_robot"]
 
 Array = NDArray[np.float64]
+_F64 = np.dtype(np.float64)
 Kinematics = Literal["standard", "dh", "universal", "plugin"]
 MOTIONS = ("Rx", "Ry", "Rz", "Tx", "Ty", "Tz")
 STANDARD_MOTIONS = ("Rz", "Ry", "Ry", "Rz", "Ry", "Rz")
@@ -117,37 +122,38 @@ class Robot:
 
     def __post_init__(self) -> None:
         n = len(self.joints)
-        object.__setattr__(self, "_axis", tuple(j.axis for j in self.joints))
-        object.__setattr__(self, "_rot", np.array([j.rotary for j in self.joints], dtype=bool))
-        bias = [0.0 if j.dh is None else (j.dh.theta if j.rotary else j.dh.d) for j in self.joints]
-        object.__setattr__(self, "_bias", np.array(bias, dtype=np.float64).reshape(n))
-        post = np.stack([_post_frame(j) for j in self.joints])
-        # per joint: translation of the constant part (or None), its rotation^T (or None)
-        steps = []
-        for P in post:
-            t = P[:3, 3].copy() if np.any(P[:3, 3]) else None
-            RT = np.ascontiguousarray(P[:3, :3].T) if not np.allclose(P[:3, :3], np.eye(3),
-                                                                       rtol=0, atol=0) else None
-            steps.append((t, RT))
-        object.__setattr__(self, "_steps", tuple(steps))
-        # the same steps as Python floats, for the single-vector path
-        object.__setattr__(self, "_py_base", np.asarray(self.base, float).tolist())
-        object.__setattr__(self, "_py_steps", tuple(
-            (j.axis, j.rotary, None if t is None else tuple(t.tolist()),
-             None if RT is None else tuple(tuple(r) for r in RT.tolist()))
-            for j, (t, RT) in zip(self.joints, steps, strict=True)))
-        object.__setattr__(self, "_dir", np.array([j.direction for j in self.joints], float))
-        object.__setattr__(self, "_off", np.array([j.offset for j in self.joints], float))
-        object.__setattr__(self, "_py_range", ([j.range[0] for j in self.joints],
-                                               [j.range[1] for j in self.joints]))
-        object.__setattr__(self, "_py_rotary", [j.rotary for j in self.joints])
-        object.__setattr__(self, "_py_dob", (self._dir.tolist(),  # type: ignore[attr-defined]
-                                             self._off.tolist(),  # type: ignore[attr-defined]
-                                             self._bias.tolist()))  # type: ignore[attr-defined]
         for name in ("base", "tool"):
             a = np.asarray(getattr(self, name), dtype=np.float64)
             a.setflags(write=False)
             object.__setattr__(self, name, a)
+        # the chain form (module docstring): start = base @ pre, per joint the motion's
+        # axis, rotary flag, constant frame Post_i, direction, offset and bias
+        axes = np.array([j.axis for j in self.joints], dtype=np.int64).reshape(n)
+        rot = np.array([j.rotary for j in self.joints], dtype=bool).reshape(n)
+        bias = [0.0 if j.dh is None else (j.dh.theta if j.rotary else j.dh.d) for j in self.joints]
+        directions = np.array([j.direction for j in self.joints], float).reshape(n)
+        offsets = np.array([j.offset for j in self.joints], float).reshape(n)
+        pre = np.asarray(_pre_frame(self), dtype=np.float64)
+        posts = np.stack([_post_frame(j) for j in self.joints])
+        start = self.base @ pre
+        for name, value in (("_axis", tuple(int(a) for a in axes)), ("_axes", axes),
+                            ("_rot", rot), ("_bias", np.array(bias, float).reshape(n)),
+                            ("_dir", directions), ("_off", offsets), ("_pre", pre),
+                            ("_posts", posts), ("_start", start)):
+            object.__setattr__(self, name, value)
+        # the kernels' input (_pack_chain, plain numpy: no numba here) for joint values,
+        # and the same chain for motion values m (direction 1, offset 0, bias 0)
+        object.__setattr__(self, "_packed", _pack_chain(
+            start, axes, rot, posts, directions, offsets, self._bias))  # type: ignore[attr-defined]
+        object.__setattr__(self, "_packed_m", _pack_chain(
+            start, axes, rot, posts, np.ones(n), np.zeros(n), np.zeros(n)))
+        object.__setattr__(self, "_shape1", (n,))
+        # plain data read by solver 17's single-target path
+        object.__setattr__(self, "_py_range", ([j.range[0] for j in self.joints],
+                                               [j.range[1] for j in self.joints]))
+        object.__setattr__(self, "_py_rotary", rot.tolist())
+        object.__setattr__(self, "_py_dob", (directions.tolist(), offsets.tolist(),
+                                             self._bias.tolist()))  # type: ignore[attr-defined]
 
     # --- joint data ---------------------------------------------------------------
     @property
@@ -195,7 +201,25 @@ class Robot:
         return np.all((q >= self.lower - 1e-9) & (q <= self.upper + 1e-9), axis=-1)
 
     def _check_q(self, q: ArrayLike) -> Array:
-        a = np.asarray(q, dtype=np.float64)
+        """``q`` as float64 ``(..., dofs)``; FrameError naming the shape and dtype if the
+        joints are not real numbers (strings, complex, ragged lists) or the shape is wrong."""
+        try:
+            a = np.asarray(q)
+        except ValueError:  # a ragged sequence
+            raise FrameError(f"{self.name}: joint values must be an array (..., {self.dofs}) "
+                             f"of real numbers [rad or mm], got a ragged sequence") from None
+        if a.dtype != _F64:
+            conv = None
+            if a.dtype.kind in "biuf" or a.dtype.kind == "O":
+                try:
+                    conv = a.astype(np.float64)
+                except (TypeError, ValueError):  # objects that are not real numbers
+                    conv = None
+            if conv is None:
+                raise FrameError(
+                    f"{self.name}: joint values must be real numbers [rad or mm], got an "
+                    f"array of shape {a.shape} and dtype {a.dtype}")
+            a = conv
         if a.ndim == 0 or a.shape[-1] != self.dofs:
             raise FrameError(
                 f"{self.name}: joint vector must have shape (..., {self.dofs}), got {a.shape}"
@@ -203,126 +227,78 @@ class Robot:
         return a
 
     # --- forward kinematics -----------------------------------------------------
-    def _chain(self, q: ArrayLike, frames: bool) -> tuple[Array, Array | None]:
-        """Run the chain. Returns TIP frames and, if asked, the frame before each motion."""
+    def _kernel(self, q: ArrayLike, frames: bool, jacobian: bool
+                ) -> tuple[Array, Array | None, Array | None]:
+        """The chain kernel on joint values ``q (..., dofs)``: TIP frames ``(..., 4, 4)``
+        and, if asked, the frame before each motion ``(..., dofs, 4, 4)`` and the
+        geometric Jacobian ``(..., 6, dofs)`` (see :meth:`jacobian`)."""
+        self._no_plugin()
+        a = self._check_q(q)
+        batch = a.shape[:-1]
+        Q = np.ascontiguousarray(a.reshape(-1, self.dofs))
+        ch = load("chain")
+        if not frames and not jacobian:
+            return ch.forward(self._packed, Q).reshape(*batch, 4, 4), None, None  # type: ignore[attr-defined]
+        tip, before, J = ch.frames_jacobian(self._packed, Q, frames, jacobian)  # type: ignore[attr-defined]
+        n = self.dofs
+        return (tip.reshape(*batch, 4, 4),
+                before.reshape(*batch, n, 4, 4) if frames else None,
+                J.reshape(*batch, 6, n) if jacobian else None)
+
+    def _no_plugin(self) -> None:
         if self.kinematics == "plugin":
             raise KinematicsError(
                 f"{self.name}: the forward kinematics of a 'plugin' robot comes from the "
                 f"plugin on slot {self.inverse.number if self.inverse else '?'}; "
                 "use Host(robot).forward(q)"
             )
-        theta = self.theta(q)
-        batch = theta.shape[:-1]
-        if not batch and not frames:
-            return self._run_one((theta + self._bias).tolist()), None  # type: ignore[attr-defined]
-        m = theta.reshape(-1, self.dofs) + self._bias  # type: ignore[attr-defined]
-        tip, before = self._run(m, self.dofs, frames)
-        out = tip.reshape(*batch, 4, 4)
-        if before is not None:
-            return out, before.reshape(*batch, self.dofs, 4, 4)
-        return out, None
 
-    def _run_one(self, m: list[float]) -> Array:
-        """The whole chain for one joint vector in Python floats: a dozen numpy calls
-        cost more than the arithmetic of six 3x4 frames."""
-        c0, c1, c2, p = self._py_cols(m)
-        return np.array([[c0[0], c1[0], c2[0], p[0]], [c0[1], c1[1], c2[1], p[1]],
-                         [c0[2], c1[2], c2[2], p[2]], [0.0, 0.0, 0.0, 1.0]])
-
-    def _py_cols(self, m: list[float]) -> list[list[float]]:
-        """Columns n, o, a, p (lists of 3 floats) of the frame after the first len(m)
-        joints, for motion values m."""
-        b = self._py_base  # type: ignore[attr-defined]
-        cols = [[b[0][j], b[1][j], b[2][j]] for j in range(4)]
-        for mi, (ax, rot, t, RT) in zip(m, self._py_steps, strict=False):  # type: ignore[attr-defined]
-            if rot:
-                u, v = (ax + 1) % 3, (ax + 2) % 3
-                c, s = math.cos(mi), math.sin(mi)
-                cu, cv = cols[u], cols[v]
-                cols[u] = [c * cu[0] + s * cv[0], c * cu[1] + s * cv[1], c * cu[2] + s * cv[2]]
-                cols[v] = [c * cv[0] - s * cu[0], c * cv[1] - s * cu[1], c * cv[2] - s * cu[2]]
-            else:
-                ca, p = cols[ax], cols[3]
-                cols[3] = [p[0] + mi * ca[0], p[1] + mi * ca[1], p[2] + mi * ca[2]]
-            c0, c1, c2 = cols[0], cols[1], cols[2]
-            if t is not None:
-                p = cols[3]
-                t0, t1, t2 = t
-                cols[3] = [p[0] + t0 * c0[0] + t1 * c1[0] + t2 * c2[0],
-                           p[1] + t0 * c0[1] + t1 * c1[1] + t2 * c2[1],
-                           p[2] + t0 * c0[2] + t1 * c1[2] + t2 * c2[2]]
-            if RT is not None:
-                (a0, a1, a2), (b0, b1, b2), (d0, d1, d2) = RT
-                cols[0] = [a0 * c0[0] + a1 * c1[0] + a2 * c2[0],
-                           a0 * c0[1] + a1 * c1[1] + a2 * c2[1],
-                           a0 * c0[2] + a1 * c1[2] + a2 * c2[2]]
-                cols[1] = [b0 * c0[0] + b1 * c1[0] + b2 * c2[0],
-                           b0 * c0[1] + b1 * c1[1] + b2 * c2[1],
-                           b0 * c0[2] + b1 * c1[2] + b2 * c2[2]]
-                cols[2] = [d0 * c0[0] + d1 * c1[0] + d2 * c2[0],
-                           d0 * c0[1] + d1 * c1[1] + d2 * c2[1],
-                           d0 * c0[2] + d1 * c1[2] + d2 * c2[2]]
-        return cols
+    def _chain(self, q: ArrayLike, frames: bool) -> tuple[Array, Array | None]:
+        """Run the chain on joint values ``q (..., dofs)``. Returns TIP frames
+        ``(..., 4, 4)`` and, if asked, the frame before each motion ``(..., dofs, 4, 4)``."""
+        tip, before, _ = self._kernel(q, frames, False)
+        return tip, before
 
     def _run(self, m: Array, k: int, frames: bool = False) -> tuple[Array, Array | None]:
-        """The chain of the first ``k`` joints for motion values ``m (n, >=k)``.
+        """The chain of the first ``k`` joints for MOTION values ``m (n, >=k)`` (``m_i =
+        theta_i + bias_i``, as solver 17's geometry reads it).
 
         Returns the frames after joint k (``(n, 4, 4)``, constant part included) and, if
         asked, the frame before each motion ``(n, k, 4, 4)``.
         """
-        th = np.ascontiguousarray(m[:, :k].T)
-        n = th.shape[1]
-        # column layout: cols[j] is column j (n, o, a, p) of every frame, rows x y z,
-        # so each step works on contiguous (3, n) blocks and the constant part is one
-        # small matrix product.
-        cols = np.empty((4, 3, n))
-        cols[:] = self.base[:3, :].T[:, :, None]
-        before = np.empty((k, 4, 3, n)) if frames else None
-        steps = self._steps  # type: ignore[attr-defined]
-        axes = self._axis  # type: ignore[attr-defined]
-        rotary = self._rot  # type: ignore[attr-defined]
-        for i in range(k):
-            if before is not None:
-                before[i] = cols
-            ax = axes[i]
-            mi = th[i]
-            if rotary[i]:
-                u, v = (ax + 1) % 3, (ax + 2) % 3
-                c, s = np.cos(mi), np.sin(mi)
-                cu = cols[u].copy()
-                cols[u] *= c
-                cols[u] += s * cols[v]
-                cols[v] *= c
-                cols[v] -= s * cu
-            else:
-                cols[3] += mi * cols[ax]
-            t, RT = steps[i]
-            rot = cols[:3].reshape(3, 3 * n)
-            if t is not None:
-                cols[3] += (t @ rot).reshape(3, n)
-            if RT is not None:
-                cols[:3] = (RT @ rot).reshape(3, 3, n)
-        out = np.empty((n, 4, 4))
-        out[:, :3, :] = cols.transpose(2, 1, 0)
-        out[:, 3, :] = (0.0, 0.0, 0.0, 1.0)
-        if before is None:
-            return out, None
-        fr = np.empty((n, k, 4, 4))
-        fr[:, :, :3, :] = before.transpose(3, 0, 2, 1)
-        fr[:, :, 3, :] = (0.0, 0.0, 0.0, 1.0)
-        return out, fr
+        self._no_plugin()
+        M = np.ascontiguousarray(np.asarray(m, dtype=np.float64)[:, :k])
+        chain = self._packed_m[: k + 1]  # type: ignore[attr-defined]
+        ch = load("chain")
+        if not frames:
+            return ch.forward(chain, M), None  # type: ignore[attr-defined]
+        tip, before, _ = ch.frames_jacobian(chain, M, True, False)  # type: ignore[attr-defined]
+        return tip, before
+
+    def _py_cols(self, m: list[float]) -> list[list[float]]:
+        """Columns n, o, a, p (lists of 3 floats) of the frame after the first ``len(m)``
+        joints, for motion values ``m`` (read by solver 17's single-target path)."""
+        k = len(m)
+        F = load("chain").forward(self._packed_m[: k + 1],  # type: ignore[attr-defined]
+                                  np.array([m], dtype=np.float64))[0]
+        return F[:3].T.tolist()  # type: ignore[no-any-return]
 
     def forward(self, q: ArrayLike) -> Array:
-        """Base -> TIP (flange) frame(s) ``(..., 4, 4)`` for joint values ``q (..., dofs)``.
+        """Base -> TIP (flange) frame(s) ``(..., 4, 4)`` for joint values ``q (..., dofs)``
+        [rad or mm]; one vector ``(dofs,)`` gives one frame ``(4, 4)``.
 
-        Includes the base frame bT0, not the tool (see :meth:`forward_tcp`).
+        Includes the base frame bT0, not the tool (see :meth:`forward_tcp`). A joint
+        vector with an inf or NaN entry gives a frame of NaN (all 16 entries) for that
+        vector, single or in a batch; no exception and no RuntimeWarning (the other
+        vectors of a batch are unaffected). Joints that are not real numbers (strings,
+        complex) or a wrong shape raise :class:`~er_dvlp.errors.FrameError`.
         """
-        if type(q) is np.ndarray and q.shape == (self.dofs,) and self.kinematics != "plugin":
-            # one joint vector: straight to the Python-float chain
-            d, o, b = self._py_dob  # type: ignore[attr-defined]
-            qs = q.tolist()
-            return self._run_one([d[i] * qs[i] - o[i] + b[i] for i in range(self.dofs)])
-        return self._chain(q, frames=False)[0]
+        if (type(q) is np.ndarray and q.shape == self._shape1  # type: ignore[attr-defined]
+                and q.dtype == _F64 and q.flags.c_contiguous
+                and self.kinematics != "plugin"):
+            # one joint vector: straight to the kernel as a batch of one
+            return load("chain").forward(self._packed, q.reshape(1, -1))[0]  # type: ignore[attr-defined,no-any-return]
+        return self._kernel(q, False, False)[0]
 
     def forward_tcp(self, q: ArrayLike) -> Array:
         """Base -> TCP frame(s): ``forward(q) @ tTw``."""
@@ -332,9 +308,10 @@ class Robot:
         """All link frames ``(..., dofs + 2, 4, 4)`` in base coordinates, for drawing.
 
         Index 0 is bT0 (the first joint's frame), index i (1..dofs) is the frame after
-        joint i, index dofs+1 is the TCP. Index dofs is the TIP.
+        joint i, index dofs+1 is the TCP. Index dofs is the TIP. NaN for a joint vector
+        with an inf or NaN entry (as :meth:`forward`).
         """
-        tip, before = self._chain(q, frames=True)
+        tip, before, _ = self._kernel(q, True, False)
         assert before is not None
         return np.concatenate([before, tip[..., None, :, :],
                                (tip @ self.tool)[..., None, :, :]], axis=-3)
@@ -343,11 +320,10 @@ class Robot:
         """Geometric Jacobian ``(..., 6, dofs)`` of the TIP in base coordinates.
 
         Rows vx vy vz [mm/rad or mm/mm] and wx wy wz; column i is the TIP twist per
-        unit of joint value q_i (the joint direction is included).
+        unit of joint value q_i (the joint direction is included). NaN for a joint
+        vector with an inf or NaN entry (as :meth:`forward`).
         """
-        from .jacobian import geometric_jacobian
-
-        return geometric_jacobian(self, q)
+        return self._kernel(q, False, True)[2]  # type: ignore[return-value]
 
     # --- description data for the inq_* functions -------------------------------
     def achs_lengths(self) -> tuple[Array, Array, Array]:
@@ -389,6 +365,32 @@ class Robot:
 
     def __repr__(self) -> str:
         return f"Robot({self.name!r}, kinematics={self.kinematics!r}, dofs={self.dofs})"
+
+
+def _pre_frame(robot: Robot) -> Array:
+    """The constant frame between the base and the first motion (chain form): identity
+    for the standard, dh and universal descriptions."""
+    return np.eye(4)
+
+
+def _pack_chain(start: Array, axes: NDArray[np.int64], rotary: NDArray[np.bool_],
+                posts: Array, direction: Array, offset: Array, bias: Array) -> Array:
+    """The chain kernels' robot input ``(dofs + 1, 20)`` float64 (layout in
+    er_dvlp/_kernels/chain.py): the start frame ``base @ pre`` (4, 4), then per joint its
+    constant frame Post_i (4, 4), axis (0 x, 1 y, 2 z), rotary flag, direction, offset
+    and bias [rad or mm], and whether Post_i's rotation is the identity."""
+    n = len(axes)
+    c = np.zeros((n + 1, 20))
+    c[0, :12] = start[:3, :4].ravel()
+    c[1:, :12] = posts[:, :3, :4].reshape(n, 12)
+    c[1:, 12] = axes
+    c[1:, 13] = rotary
+    c[1:, 14] = direction
+    c[1:, 15] = offset
+    c[1:, 16] = bias
+    c[1:, 17] = [np.array_equal(P[:3, :3], np.eye(3)) for P in posts]
+    c.setflags(write=False)
+    return c
 
 
 def _post_frame(j: Joint) -> Array:
