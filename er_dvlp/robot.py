@@ -148,6 +148,10 @@ class Robot:
         object.__setattr__(self, "_packed_m", _pack_chain(
             start, axes, rot, posts, np.ones(n), np.zeros(n), np.zeros(n)))
         object.__setattr__(self, "_shape1", (n,))
+        for name, k in (("_lower", 0), ("_upper", 1)):  # travel ranges, for the kernels
+            lim = np.array([j.range[k] for j in self.joints], dtype=np.float64).reshape(n)
+            lim.setflags(write=False)
+            object.__setattr__(self, name, lim)
         # plain data read by solver 17's single-target path
         object.__setattr__(self, "_py_range", ([j.range[0] for j in self.joints],
                                                [j.range[1] for j in self.joints]))

@@ -2,7 +2,8 @@
 
 Works for any robot the host can describe (2 to 7+ axes, rotary and linear), one
 configuration: it iterates from the current joints (``inq_q_solut()``, set with
-``host.move_to``), so it finds the solution nearest to where the robot is.
+``host.move_to``), so it finds the solution nearest to where the robot is; only if that
+start fails does it try further starts.
 
 Options (robot file ``[numerical]``, or :class:`NumericalOptions`):
 
@@ -10,37 +11,46 @@ Options (robot file ``[numerical]``, or :class:`NumericalOptions`):
 |---|---|---|
 | ``tol_rot`` | 0.1 deg | orientation tolerance (EASY-ROB's default) |
 | ``tol_trans`` | 0.1 mm | position tolerance (EASY-ROB's default) |
-| ``iterations`` | 50 | iterations per start |
+| ``iterations`` | 50 | iterations per start (at most) |
 | ``weights`` | 1 per joint | 0..1: 0 = the joint never moves, 0.5 = half steps |
 | ``mask`` | 1 1 1 1 1 1 | per Cartesian DOF x y z rx ry rz (base frame): 0 = ignored |
-| ``restarts`` | 0 | further starts from seeded random joints inside the ranges |
-| ``seed`` | 0 | seed of those starts |
+| ``restarts`` | 30 | further starts, from random joints inside the ranges, if a start fails |
+| ``seed`` | 0 | seed of those starts (with the target: see below) |
 
-Tighter tolerances (0.001 mm, 0.001 deg) cost a few more iterations; the solver converges
-quadratically near the solution. Each step is a Levenberg-Marquardt step on the weighted,
-masked Jacobian (rotation rows scaled by the robot's size so mm and rad weigh alike),
-accepted only if it reduces the error. The iteration itself is free (clamping at the
-limits stalls it); its result is brought into the travel ranges (the +-360 deg
-alternative, then clipped onto the limits) and judged again by the forward kinematics,
-so a start whose solution lies beyond a limit fails and the next start is tried. A
-target is ``WARN_OK`` only if the forward kinematics of the joints returned lies within
-both tolerances and inside the ranges; otherwise it is ``WARN_UNREACH`` with the reason.
-It never reports success off target.
+Each step is a Levenberg-Marquardt step on the weighted, masked analytic Jacobian
+(rotation rows scaled by the robot's size so mm and rad weigh alike), accepted only if it
+reduces the error; the solver converges quadratically near the solution, so tighter
+tolerances (0.001 mm, 0.001 deg) cost a few more iterations. A start is given up early
+when it stalls (no step reduces the error) or progresses too slowly (the squared error
+does not halve in 10 iterations: a local minimum, where a fresh start is cheaper). The
+iteration itself is free (clamping at the limits stalls it); its result is brought into
+the travel ranges (the +-360 deg alternative, then clipped onto the limits) and judged
+again by the forward kinematics; a result clipped by a hair (<= 0.1 rad or mm) is
+iterated once more with the joints on their limits held. A target is ``WARN_OK`` only if
+the forward kinematics of the joints returned lies within both tolerances and inside the
+ranges; otherwise it is ``WARN_UNREACH`` with the reason. It never reports success off
+target.
+
+Each target is solved on its own in a compiled kernel (er_dvlp/_kernels/numerical.py);
+the restart points come from a random stream seeded by ``seed`` and the target frame's
+bits, so a batch gives exactly (bit for bit) the answers of one-by-one calls, whatever
+else is in the batch. With the default restarts, >= 99.9 % of random reachable KR 125/2
+targets are solved from random starts (benchmarks/bench_numerical.py).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .._kernels import load
 from ..context import current, info_line_msg
 from ..errors import KinematicsError
-from ..frames import DEG, RAD, travel_range_alternative
+from ..frames import DEG, RAD
 from ..hookspecs import hookimpl
-from ..jacobian import forward_and_jacobian
 from ..robot import Robot
 from ..warnings import Warn
 
@@ -48,7 +58,6 @@ __all__ = ["NAME", "NUMBER", "NumericalOptions", "NumericalResult", "solve"]
 
 NUMBER = 14
 NAME = "Numerical Inv.Kin + Data"
-CHUNK = 4096
 
 Array = NDArray[np.float64]
 
@@ -62,7 +71,7 @@ class NumericalOptions:
     iterations: int = 50
     weights: tuple[float, ...] | None = None
     mask: tuple[float, ...] = (1.0,) * 6
-    restarts: int = 0
+    restarts: int = 30
     seed: int = 0
 
     @classmethod
@@ -71,198 +80,90 @@ class NumericalOptions:
         return replace(cls(**dict(robot.numerical)), **overrides)
 
 
-@dataclass(frozen=True)
 class NumericalResult:
-    """Per target: joints, whether it converged, iterations, residuals and the reason."""
+    """Per target: joints ``q (N, dofs)``, whether it converged (OK), iterations over all
+    starts, residuals (masked; mm and rad, from the forward kinematics of ``q``) and the
+    reason (built when read)."""
 
-    q: Array
-    converged: NDArray[np.bool_]
-    iterations: NDArray[np.int64]
-    residual_trans: Array  # mm
-    residual_rot: Array  # rad
-    reasons: tuple[str, ...] = field(default_factory=tuple)
+    __slots__ = ("_reasons", "_starts", "_stats", "converged", "iterations", "q",
+                 "residual_rot", "residual_trans")
+
+    def __init__(self, q: Array, stats: Array, iterations_per_start: int, starts: int):
+        self.q = q
+        self._stats = stats
+        self.converged: NDArray[np.bool_] = stats[:, 0] != 0.0
+        self.iterations: NDArray[np.int64] = stats[:, 1].astype(np.int64)
+        self.residual_trans: Array = stats[:, 2]  # mm
+        self.residual_rot: Array = stats[:, 3]  # rad
+        self._starts = (iterations_per_start, starts)
+        self._reasons: tuple[str, ...] | None = None
 
     @property
     def warnings(self) -> NDArray[np.int64]:
         return np.where(self.converged, int(Warn.OK), int(Warn.UNREACH)).astype(np.int64)
 
-
-def _rot_error(Rt: Array, R: Array) -> Array:
-    """Rotation vector w with ``Rt = exp([w]) R`` (base frame), ``(..., 3)``."""
-    E = Rt @ np.swapaxes(R, -1, -2)
-    v = 0.5 * np.stack([E[..., 2, 1] - E[..., 1, 2], E[..., 0, 2] - E[..., 2, 0],
-                        E[..., 1, 0] - E[..., 0, 1]], axis=-1)
-    s = np.linalg.norm(v, axis=-1)
-    c = 0.5 * (E[..., 0, 0] + E[..., 1, 1] + E[..., 2, 2] - 1.0)
-    ang = np.arctan2(s, c)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        scale = np.where(s > 1e-12, ang / s, 1.0)
-    w = v * scale[..., None]
-    flip = (c < 0) & (s < 1e-6)  # next to 180 deg: the axis from the symmetric part
-    if np.any(flip):
-        Ef = E[flip]
-        B = 0.5 * (Ef + np.swapaxes(Ef, -1, -2)) + 0.5 * np.eye(3)  # ~ a a^T
-        k = np.argmax(np.diagonal(B, axis1=-2, axis2=-1), axis=-1)
-        col = B[np.arange(len(k)), :, k]
-        axis = col / np.linalg.norm(col, axis=-1, keepdims=True)
-        w[flip] = axis * ang[flip][:, None]
-    return w
+    @property
+    def reasons(self) -> tuple[str, ...]:
+        """Per target "converged" or why not (iterations, starts, residuals)."""
+        if self._reasons is None:
+            its, starts = self._starts
+            self._reasons = tuple(
+                "converged" if ok else
+                f"no convergence in {its} iterations x {starts} start(s): residual "
+                f"{t:.3g} mm / {r * DEG:.3g} deg (target out of reach or too few restarts)"
+                for ok, t, r in zip(self.converged.tolist(), self.residual_trans.tolist(),
+                                    self.residual_rot.tolist(), strict=True))
+        return self._reasons
 
 
-def _limits(robot: Robot, q0: Array) -> tuple[Array, Array]:
-    """Sampling box for restarts: the travel ranges, +-pi / q0 +-500 mm where unlimited."""
-    rot = robot.rotary
-    lo = np.where(np.isfinite(robot.lower), robot.lower, np.where(rot, -np.pi, q0 - 500.0))
-    hi = np.where(np.isfinite(robot.upper), robot.upper, np.where(rot, np.pi, q0 + 500.0))
-    return lo, hi
+def _size(robot: Robot) -> float:
+    """The robot's size [mm] that scales rotation rows: the TIP's distance from the
+    base origin at zero joints, at least 100 mm."""
+    return robot.cached("numerical.size", lambda: max(100.0, float(np.linalg.norm(
+        robot.forward(np.zeros(robot.dofs))[:3, 3]))))
 
 
 def solve(robot: Robot, bTt: ArrayLike, q0: ArrayLike,
           options: NumericalOptions | None = None) -> NumericalResult:
     """Solve N targets ``(N, 4, 4)`` (base -> TIP) from ``q0`` ``(dofs,)`` or ``(N, dofs)``.
 
-    Vectorised over the targets (all iterate together; converged ones stop).
+    Each target is solved on its own in the compiled kernel (er_dvlp/_kernels/numerical.py),
+    its restart points seeded by ``options.seed`` and the target itself: a batch gives
+    exactly (bit for bit) the answers of one-by-one calls.
     """
     if robot.kinematics == "plugin":
         raise KinematicsError(f"{robot.name}: solver {NUMBER} needs the robot's own forward "
                               "kinematics; a 'plugin' robot brings its inverse with it")
     opt = options or NumericalOptions.from_robot(robot)
-    T = np.asarray(bTt, dtype=np.float64)
+    dofs = robot.dofs
+    T = np.ascontiguousarray(bTt, dtype=np.float64)
+    if T.ndim != 3 or T.shape[1:] != (4, 4):
+        raise KinematicsError(f"{robot.name}: solver {NUMBER} takes targets (N, 4, 4), "
+                              f"got {T.shape}")
     n = T.shape[0]
-    q_start = np.broadcast_to(np.asarray(q0, dtype=np.float64), (n, robot.dofs)).copy()
-    w = np.ones(robot.dofs) if opt.weights is None else np.asarray(opt.weights, float)
-    if w.shape != (robot.dofs,):
-        raise KinematicsError(f"{robot.name}: {robot.dofs} joint weights needed, got {w.size}")
-    parts = [_solve_block(robot, T[i:i + CHUNK], q_start[i:i + CHUNK], opt, w, i)
-             for i in range(0, n, CHUNK)]
-    if len(parts) == 1:
-        return parts[0]
-    return NumericalResult(
-        np.concatenate([p.q for p in parts]), np.concatenate([p.converged for p in parts]),
-        np.concatenate([p.iterations for p in parts]),
-        np.concatenate([p.residual_trans for p in parts]),
-        np.concatenate([p.residual_rot for p in parts]),
-        tuple(r for p in parts for r in p.reasons))
-
-
-def _solve_block(robot: Robot, T: Array, q_start: Array, opt: NumericalOptions, w: Array,
-                 offset: int) -> NumericalResult:
-    n, dofs = q_start.shape
+    q_start = np.asarray(q0, dtype=np.float64)
+    if q_start.shape == (dofs,):
+        q_start = q_start.reshape(1, dofs) if n == 1 else np.broadcast_to(q_start, (n, dofs))
+    if q_start.shape != (n, dofs):
+        raise KinematicsError(f"{robot.name}: start joints must be ({dofs},) or ({n}, {dofs}), "
+                              f"got {q_start.shape}")
+    q_start = np.ascontiguousarray(q_start)
+    w = np.ones(dofs) if opt.weights is None else np.asarray(opt.weights, float)
+    if w.shape != (dofs,):
+        raise KinematicsError(f"{robot.name}: {dofs} joint weights needed, got {w.size}")
     mask = np.asarray(opt.mask, dtype=np.float64)
     if mask.shape != (6,):
         raise KinematicsError(f"mask needs 6 entries (x y z rx ry rz), got {mask.size}")
-    size = max(100.0, float(np.linalg.norm(robot.forward(np.zeros(dofs))[:3, 3])))
-    scale = np.concatenate([mask[:3], mask[3:] * size])  # rows in mm
-    movable = w > 0
+    q, stats = load("numerical").solve(
+        robot._packed, T, q_start, w, mask, robot._lower, robot._upper,  # type: ignore[attr-defined]
+        float(opt.tol_trans), float(opt.tol_rot), _size(robot), int(opt.iterations),
+        int(opt.restarts), int(opt.seed))
+    return NumericalResult(q, stats, opt.iterations, opt.restarts + 1)
 
-    def in_range(q: Array) -> Array:
-        """The +-360 alternative inside the travel ranges, then clipped onto them: a
-        solution a hair beyond a limit lands on it (the caller re-checks the pose)."""
-        q_in, _ = travel_range_alternative(q, robot.lower, robot.upper, robot.rotary)
-        return np.where(movable, np.clip(q_in, robot.lower, robot.upper), q_in)
 
-    def pose_error(Tc: Array, Tt: Array) -> Array:
-        return np.concatenate([Tt[:, :3, 3] - Tc[:, :3, 3],
-                               _rot_error(Tt[:, :3, :3], Tc[:, :3, :3])], axis=-1)
-
-    def error(q: Array, Tt: Array) -> tuple[Array, Array, Array]:
-        Tc, J = forward_and_jacobian(robot, q)
-        return pose_error(Tc, Tt), J, Tc
-
-    def residuals(e: Array) -> tuple[Array, Array]:
-        return (np.linalg.norm(e[:, :3] * mask[:3], axis=-1),
-                np.linalg.norm(e[:, 3:] * mask[3:], axis=-1))
-
-    def iterate(q: Array, Tt: Array, wq: Array) -> tuple[Array, NDArray[np.int64]]:
-        """Levenberg-Marquardt from q (modified in place); wq: per-target joint weights."""
-        e, J, _ = error(q, Tt)
-        k = q.shape[0]
-        lam = np.full(k, 1e-3)
-        active = np.ones(k, dtype=bool)
-        it = np.zeros(k, dtype=np.int64)
-        for _ in range(opt.iterations):
-            rt, rr = residuals(e)
-            active &= ~((rt <= opt.tol_trans) & (rr <= opt.tol_rot))
-            if not active.any():
-                break
-            a = np.nonzero(active)[0]
-            wa = wq[a]
-            Jw = J[a] * scale[:, None] * wa[:, None, :]  # (k, 6, dofs)
-            ew = e[a] * scale
-            JtJ = np.swapaxes(Jw, -1, -2) @ Jw
-            g = (np.swapaxes(Jw, -1, -2) @ ew[..., None])[..., 0]
-            diag = np.einsum("kii->ki", JtJ).mean(axis=-1)
-            H = JtJ + (lam[a] * np.maximum(diag, 1e-12))[:, None, None] * np.eye(dofs)
-            step = np.linalg.solve(H, g[..., None])[..., 0] * wa
-            big = np.abs(np.where(robot.rotary, step, 0.0)).max(axis=-1)
-            step *= np.minimum(1.0, 0.5 / np.maximum(big, 1e-300))[:, None]  # <= 0.5 rad
-            q_new = q[a] + step
-            e_new = pose_error(robot.forward(q_new), Tt[a])  # no Jacobian for a trial step
-            better = np.linalg.norm(e_new * scale, axis=-1) < np.linalg.norm(ew, axis=-1)
-            acc = a[better]
-            q[acc], e[acc] = q_new[better], e_new[better]
-            if acc.size:
-                J[acc] = forward_and_jacobian(robot, q[acc])[1]
-            lam[acc] = np.maximum(lam[acc] / 3.0, 1e-9)
-            rej = a[~better]
-            lam[rej] *= 4.0
-            active[rej[lam[rej] > 1e8]] = False  # stalled: no step reduces the error
-            it[a] += 1
-        return q, it
-
-    q_best = q_start.copy()
-    done = np.zeros(n, dtype=bool)
-    iters = np.zeros(n, dtype=np.int64)
-    res_t = np.full(n, np.inf)
-    res_r = np.full(n, np.inf)
-    rng = np.random.default_rng(opt.seed + offset)
-    box_lo, box_hi = _limits(robot, q_start[0])
-    for start in range(opt.restarts + 1):
-        idx = np.nonzero(~done)[0]
-        if idx.size == 0:
-            break
-        Tt = T[idx]
-        if start == 0:
-            q = q_best[idx].copy()
-        else:
-            q = np.where(movable, rng.uniform(box_lo, box_hi, (idx.size, dofs)), q_start[idx])
-        q, it = iterate(q, Tt, np.broadcast_to(w, q.shape))
-        q = in_range(q)
-        e, _, _ = error(q, Tt)
-        rt, rr = residuals(e)
-        conv = (rt <= opt.tol_trans) & (rr <= opt.tol_rot)
-        # a solution on a travel limit: the free iteration may end a hair beyond it and
-        # the clip moves it off target; iterate once more with those joints held there
-        at_limit = movable & ((np.abs(q - robot.lower) < 1e-9) | (np.abs(q - robot.upper)
-                                                                   < 1e-9))
-        again = np.nonzero(~conv & at_limit.any(axis=1))[0]
-        if again.size:
-            q2, it2 = iterate(q[again].copy(), Tt[again], w * ~at_limit[again])
-            q[again] = in_range(q2)
-            it[again] += it2
-        q = in_range(q)
-        e, _, _ = error(q, Tt)
-        rt, rr = residuals(e)
-        conv = (rt <= opt.tol_trans) & (rr <= opt.tol_rot)
-        better = (rt + rr * size) < (res_t[idx] + res_r[idx] * size)
-        take = conv | better
-        q_best[idx[take]] = q[take]
-        res_t[idx[take]], res_r[idx[take]] = rt[take], rr[take]
-        iters[idx] += it
-        done[idx[conv]] = True
-
-    # the final word comes from the forward kinematics of the joints returned
-    e, _, _ = error(q_best, T)
-    res_t, res_r = residuals(e)
-    inside = np.all((q_best >= robot.lower - 1e-9) & (q_best <= robot.upper + 1e-9), axis=-1)
-    converged = (res_t <= opt.tol_trans) & (res_r <= opt.tol_rot) & (inside | ~movable.any())
-    reasons = tuple(
-        "converged" if ok else
-        f"no convergence in {opt.iterations} iterations x {opt.restarts + 1} start(s): "
-        f"residual {t:.3g} mm / {r * DEG:.3g} deg (target out of reach or too few "
-        "restarts)"
-        for ok, t, r in zip(converged, res_t, res_r, strict=True))
-    return NumericalResult(q_best, converged, iters, res_t, res_r, reasons)
+def _message(res: NumericalResult) -> str:
+    return (f"{NUMBER}: {res.reasons[0]} after {int(res.iterations[0])} iterations, "
+            f"residual {res.residual_trans[0]:.2e} mm / {res.residual_rot[0] * DEG:.2e} deg")
 
 
 def inverse(bTt: Array) -> None:
@@ -271,14 +172,14 @@ def inverse(bTt: Array) -> None:
     for k in range(ctx.configs):  # every configuration gets the one solution
         ctx.q[k] = res.q[0]
         ctx.warnings[k] = res.warnings[0]
-    info_line_msg(f"{NUMBER}: {res.reasons[0]} after {int(res.iterations[0])} iterations, "
-                  f"residual {res.residual_trans[0]:.2e} mm / "
-                  f"{res.residual_rot[0] * DEG:.2e} deg")
+    info_line_msg(_message(res))
 
 
 def inverse_batch(T: Array) -> tuple[Array, NDArray[np.int64]]:
     ctx = current()
     res = solve(ctx.robot, T, ctx.q_solut)
+    if len(T) == 1:  # one target (the host's single call): the message window as inverse
+        info_line_msg(_message(res))
     k = max(ctx.configs, 1)
     return (np.repeat(res.q[:, None], k, axis=1), np.repeat(res.warnings[:, None], k, axis=1))
 
