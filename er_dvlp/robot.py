@@ -17,6 +17,7 @@ kinematics, link frames and Jacobian run in one compiled kernel on these arrays
 from __future__ import annotations
 
 import math
+import numbers
 import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -214,11 +215,9 @@ class Robot:
                              f"of real numbers [rad or mm], got a ragged sequence") from None
         if a.dtype != _F64:
             conv = None
-            if a.dtype.kind in "biuf" or a.dtype.kind == "O":
-                try:
-                    conv = a.astype(np.float64)
-                except (TypeError, ValueError):  # objects that are not real numbers
-                    conv = None
+            if a.dtype.kind in "biuf" or (a.dtype.kind == "O" and all(
+                    isinstance(x, numbers.Real) for x in a.flat)):  # not None, "1", 1j
+                conv = a.astype(np.float64)
             if conv is None:
                 raise FrameError(
                     f"{self.name}: joint values must be real numbers [rad or mm], got an "
