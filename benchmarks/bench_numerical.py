@@ -141,8 +141,8 @@ def bench_rtb() -> None:
         t = time.perf_counter()
         sol = ets.ik_LM(T[i], q0=th0[i], ilimit=50, slimit=31, tol=tol, joint_limits=True)
         ts.append(time.perf_counter() - t)
-        if sol[1]:
-            Tq = ets.fkine(sol[0]).A
+        if sol.success:
+            Tq = ets.fkine(sol.q).A
             dp = np.linalg.norm(Tq[:3, 3] - T[i][:3, 3])
             c = (np.trace(Tq[:3, :3].T @ T[i][:3, :3]) - 1) / 2
             ok[i] = dp <= 0.01 and np.arccos(np.clip(c, -1, 1)) <= tol_rot

@@ -47,10 +47,11 @@ def _start(chain, F):
 
 @nb.njit(cache=True)
 def _step(chain, i, m, F):
-    """F (3x4) <- F @ Motion_i(m) @ Post_i, in place."""
-    row = chain[1 + i]
-    ax = int(row[12])
-    if row[13] != 0.0:
+    """F (3x4) <- F @ Motion_i(m) @ Post_i, in place (chain entries read directly: a row
+    view would cost a reference count per call)."""
+    j = 1 + i
+    ax = int(chain[j, 12])
+    if chain[j, 13] != 0.0:
         u = (ax + 1) % 3
         v = (ax + 2) % 3
         c = math.cos(m)
@@ -63,23 +64,22 @@ def _step(chain, i, m, F):
     else:
         for r in range(3):
             F[r, 3] += m * F[r, ax]
-    if row[17] != 0.0:  # pure translation
-        t0, t1, t2 = row[3], row[7], row[11]
+    if chain[j, 17] != 0.0:  # pure translation
+        t0, t1, t2 = chain[j, 3], chain[j, 7], chain[j, 11]
         for r in range(3):
             F[r, 3] += t0 * F[r, 0] + t1 * F[r, 1] + t2 * F[r, 2]
     else:
         for r in range(3):
             f0, f1, f2 = F[r, 0], F[r, 1], F[r, 2]
-            F[r, 0] = f0 * row[0] + f1 * row[4] + f2 * row[8]
-            F[r, 1] = f0 * row[1] + f1 * row[5] + f2 * row[9]
-            F[r, 2] = f0 * row[2] + f1 * row[6] + f2 * row[10]
-            F[r, 3] += f0 * row[3] + f1 * row[7] + f2 * row[11]
+            F[r, 0] = f0 * chain[j, 0] + f1 * chain[j, 4] + f2 * chain[j, 8]
+            F[r, 1] = f0 * chain[j, 1] + f1 * chain[j, 5] + f2 * chain[j, 9]
+            F[r, 2] = f0 * chain[j, 2] + f1 * chain[j, 6] + f2 * chain[j, 10]
+            F[r, 3] += f0 * chain[j, 3] + f1 * chain[j, 7] + f2 * chain[j, 11]
 
 
 @nb.njit(cache=True)
 def _motion(chain, i, qi):
-    row = chain[1 + i]
-    return row[14] * qi - row[15] + row[16]
+    return chain[1 + i, 14] * qi - chain[1 + i, 15] + chain[1 + i, 16]
 
 
 @nb.njit(cache=True)

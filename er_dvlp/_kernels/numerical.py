@@ -14,6 +14,10 @@ the target frame, so they depend on nothing but the target.
 Units: mm and rad; frames 4x4 (columns n o a p); batch axis first. The robot comes in
 as the packed chain of ``er_dvlp.robot._pack_chain``.
 
+Targets run one after another on one core: ``prange`` was measured on the 2-core machine
+(16.9 s instead of 10.3 s CPU to compile cold, no batch gain while other jobs load the
+cores, and a single target 7x slower for the thread wake-up), so it is not used.
+
 Note: numba's cache does not see edits of the chain helpers this module calls; after
 changing er_dvlp/_kernels/chain.py delete er_dvlp/_kernels/__pycache__/numerical.*.
 """
@@ -200,17 +204,19 @@ def _lm(chain, T, q, w, scale, mask, tol_t, tol_r, iters, ws):
         if it >= _WINDOW and cur > _PROGRESS * hist[it % _WINDOW]:
             break  # too slow: a local minimum or a long way off; the next start is cheaper
         hist[it % _WINDOW] = cur
+        for r in range(6):  # Jn <- the weighted, scaled Jacobian (Jn is free here)
+            for a in range(n):
+                Jn[r, a] = J[r, a] * scale[r] * w[a]
         trace = 0.0
         for a in range(n):
             ga = 0.0
             for r in range(6):
-                ga += J[r, a] * e[r] * scale[r] * scale[r]
-            g[a] = ga * w[a]
+                ga += Jn[r, a] * e[r] * scale[r]
+            g[a] = ga
             for b in range(a + 1):
                 h = 0.0
                 for r in range(6):
-                    h += J[r, a] * J[r, b] * scale[r] * scale[r]
-                h *= w[a] * w[b]
+                    h += Jn[r, a] * Jn[r, b]
                 H[a, b] = h
                 H[b, a] = h
             trace += H[a, a]
@@ -224,7 +230,7 @@ def _lm(chain, T, q, w, scale, mask, tol_t, tol_r, iters, ws):
                 step[a] *= w[a]
                 if chain[1 + a, 13] != 0.0 and abs(step[a]) > big:
                     big = abs(step[a])
-            f = 0.5 / big if big > 0.5 else 1.0  # rotary steps of at most 0.5 rad
+            f = 1.0 / big if big > 1.0 else 1.0  # rotary steps of at most 1 rad
             for a in range(n):
                 qn[a] = q[a] + step[a] * f
             if _error(chain, T, qn, Fn, Jn, en, E, True):
