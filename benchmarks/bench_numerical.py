@@ -12,10 +12,10 @@ import os
 import statistics
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+from bench import timed  # this folder is on sys.path when the script runs
 
 import er_dvlp as er
 from er_dvlp.solvers import numerical as nm
@@ -23,18 +23,6 @@ from er_dvlp.solvers import numerical as nm
 ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ROOT / "tutorial" / "robots"
 KR = ROBOTS / "kr125_dh.toml"
-
-
-def timed(f: Callable[[], object], repeat: int = 5, number: int = 1) -> float:
-    """Median seconds of one call of f (after one warm-up call)."""
-    f()
-    out = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        for _ in range(number):
-            f()
-        out.append((time.perf_counter() - t) / number)
-    return statistics.median(out)
 
 
 def row(name: str, value: str, target: str = "", ok: bool | None = None) -> None:
