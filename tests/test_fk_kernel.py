@@ -8,6 +8,8 @@ robots of each description, for FK, link frames and the geometric Jacobian.
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import warnings
 
 import numpy as np
@@ -230,3 +232,13 @@ def test_plugin_robot_has_no_chain():
     for f in (r.forward, r.jacobian, r.link_frames):
         with pytest.raises(er.KinematicsError, match="Host"):
             f(np.zeros(r.dofs))
+
+
+def test_loading_a_robot_does_not_import_numba():
+    # numba comes in with the first forward kinematics, not with the package or a robot
+    code = ("import sys, er_dvlp as er; r = er.load_robot(sys.argv[1]); "
+            "assert 'numba' not in sys.modules, 'numba at load'; r.forward([0.0] * 6); "
+            "assert 'numba' in sys.modules")
+    p = subprocess.run([sys.executable, "-c", code, str(ROBOTS / "kr125_dh.toml")],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
