@@ -144,20 +144,22 @@ def test_batch_equals_single():
     Q = _sample(h.robot, 20, seed=5)
     T = h.robot.forward(Q)
     batch = h.inverse(T, number=17)
-    for i in range(20):  # the single call runs the Python-float path: equal to rounding
+    for i in range(20):  # one kernel serves both: the same bits
         one = h.inverse(T[i], number=17)
-        np.testing.assert_allclose(one.q, batch.q[i], rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(one.q, batch.q[i])
         np.testing.assert_array_equal(one.warnings, batch.warnings[i])
 
 
-def test_large_batches_are_cut_into_blocks_without_changing_answers():
+def test_a_batch_gives_the_answers_of_its_parts():
+    """Threads (large batches) or not (small ones), the same bits for every target."""
     h = _host("kr125_universal")
-    Q = _sample(h.robot, opw.CHUNK + 17, seed=9)
+    Q = _sample(h.robot, 3000, seed=9)
     T = h.robot.forward(Q)
     q_all, w_all = opw.solve(h.robot, T)
-    q_tail, w_tail = opw.solve(h.robot, T[opw.CHUNK:])
-    np.testing.assert_array_equal(q_all[opw.CHUNK:], q_tail)
-    np.testing.assert_array_equal(w_all[opw.CHUNK:], w_tail)
+    for a, b in ((0, 1), (1, 18), (18, 700), (700, 3000)):
+        q, w = opw.solve(h.robot, T[a:b])
+        np.testing.assert_array_equal(q_all[a:b], q)
+        np.testing.assert_array_equal(w_all[a:b], w)
 
 
 @settings(max_examples=60)
@@ -232,22 +234,22 @@ def test_agrees_with_py_opw_kinematics_where_installed():
 
 
 @pytest.mark.parametrize("name", OPW_FILES)
-def test_the_single_target_path_gives_the_batch_answers(name):
+def test_single_targets_give_the_batch_answers_bit_for_bit(name):
     r = _host(name).robot
     T = r.forward(_sample(r, 300, seed=21))
     q, w = opw.solve(r, T)
     for i in range(300):
-        q1, w1 = opw.solve_one(r, T[i])
-        np.testing.assert_allclose(q1, q[i], rtol=0, atol=1e-9)
-        np.testing.assert_array_equal(w1, w[i])
+        q1, w1 = opw.solve(r, T[i:i + 1])
+        np.testing.assert_array_equal(q1[0], q[i])
+        np.testing.assert_array_equal(w1[0], w[i])
 
 
 @settings(max_examples=40)
 @given(opw_robots(), st.integers(0, 2**31))
-def test_single_path_on_random_robots_of_the_family(robot, seed):
+def test_single_targets_on_random_robots_of_the_family(robot, seed):
     T = robot.forward(np.random.default_rng(seed).uniform(-np.pi, np.pi, (10, 6)))
     q, w = opw.solve(robot, T)
     for i in range(10):
-        q1, w1 = opw.solve_one(robot, T[i])
-        np.testing.assert_allclose(q1, q[i], rtol=0, atol=1e-8)
-        np.testing.assert_array_equal(w1, w[i])
+        q1, w1 = opw.solve(robot, T[i][None])
+        np.testing.assert_array_equal(q1[0], q[i])
+        np.testing.assert_array_equal(w1[0], w[i])

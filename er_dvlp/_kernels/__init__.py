@@ -14,21 +14,48 @@ where that was measured to pay for its compile time.
 from __future__ import annotations
 
 import importlib
+import os
 import sys
 import time
 from pathlib import Path
 from types import ModuleType
 
-__all__ = ["load"]
+__all__ = ["DEPENDS", "load"]
 
 _HERE = Path(__file__).resolve().parent
 _loaded: dict[str, ModuleType] = {}
 
+#: Kernel modules compiled together with functions of other modules of this package.
+#: numba checks a cached function only against its own source file, so :func:`load`
+#: drops a module's cache when one of these files is newer than it.
+DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar",), "scara": ("_scalar",)}
+
+
+def _cache_files(name: str) -> list[Path]:
+    """numba's cache files of kernel module ``name``: next to the source (where numba
+    writes them when the package folder is writable) or under ``NUMBA_CACHE_DIR``."""
+    files = list((_HERE / "__pycache__").glob(f"{name}.*.nb[ic]"))
+    extra = os.environ.get("NUMBA_CACHE_DIR")
+    if extra and Path(extra).is_dir():
+        files += Path(extra).glob(f"{_HERE.name}*/{name}.*.nb[ic]")
+    return files
+
 
 def _cached(name: str) -> bool:
-    """True if numba's cache index of kernel module ``name`` is there (next to the
-    source, as numba writes it when the package folder is writable)."""
-    return any((_HERE / "__pycache__").glob(f"{name}.*.nbi"))
+    """True if numba's cache index of kernel module ``name`` is there and not older than
+    the files it depends on (a stale one is removed)."""
+    files = _cache_files(name)
+    index = [p for p in files if p.suffix == ".nbi"]
+    if not index:
+        return False
+    deps = DEPENDS.get(name, ())
+    if deps:
+        newest = max((_HERE / f"{d}.py").stat().st_mtime for d in deps)
+        if min(p.stat().st_mtime for p in index) < newest:
+            for p in files:
+                p.unlink(missing_ok=True)
+            return False
+    return True
 
 
 def load(name: str) -> ModuleType:

@@ -7,14 +7,16 @@ from typing import Any
 
 from ..hookspecs import hookimpl
 from . import opw
-from ._common import single_and_batch
+from ._common import register_builtin, single_and_batch
 
 NUMBER = 17
 NAME = "KUKA KR series"
+CONFIG_LABELS = opw.CONFIG_LABELS
 
-inverse, inverse_batch = single_and_batch(opw.solve, opw.solve_one)
+inverse, inverse_batch = single_and_batch(opw.solve)
 
 
 @hookimpl
 def er_register_kinematics(register: Any) -> None:
-    register(slot=NUMBER, name=NAME, inverse=inverse, configs=8, inverse_batch=inverse_batch)
+    register_builtin(register, slot=NUMBER, name=NAME, inverse=inverse, configs=8,
+                     inverse_batch=inverse_batch, labels=CONFIG_LABELS)

@@ -6,7 +6,7 @@ meeting in the wrist centre. The geometry is read from the robot's own descripti
 of standard, dh, universal), once per robot, from its link frames at zero motion; there
 is no table of named parameters to keep in step with the robot file.
 
-Solution, vectorised over N targets (numpy, no loop over poses):
+The solution runs in one compiled kernel (:mod:`er_dvlp._kernels.opw`), per target:
 
 1. wrist centre c = bTt applied to its fixed position in the TIP frame;
 2. axis 1: c must lie in the arm plane, which sits at the lateral offset b from axis 1:
@@ -18,30 +18,22 @@ Solution, vectorised over N targets (numpy, no loop over poses):
 
 Configuration k = 4*shoulder + 2*elbow + wrist, each bit 0 for front / up / no flip.
 "Up" means the elbow lies above the line shoulder -> wrist centre; "no flip" means
-sin(q5) >= 0 in joint values. Warnings: Unreach > SWE Exceed > Singular > OK.
+sin(q5) >= 0 in joint values. Warnings: Unreach > SWE Exceed > Singular > OK; the reach
+tolerance is the absolute :data:`~er_dvlp.solvers._common.REACH_TOL` (mm).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .._kernels import load
 from ..errors import KinematicsError
-from ..frames import (
-    GIMBAL_EPS,
-    RANGE_EPS,
-    EulerOrder,
-    invT,
-    rot,
-    sssa,
-    travel_range_alternative,
-)
+from ..frames import EulerOrder, invT, rot
 from ..robot import Robot
-from ..warnings import Warn
+from ._common import REACH_TOL
 
 __all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "solve"]
 
@@ -53,8 +45,11 @@ CONFIG_LABELS = tuple(
 )
 """Labels of configurations 0..7."""
 
-#: Relative tolerance (times the robot's size) of the family checks and singularities.
+#: Relative tolerance (times the robot's size) of the family checks.
 GEOM_TOL = 1e-9
+#: |sin q5| (ZYZ wrist; |cos q5| for ZYX) below which the wrist is Singular, and the
+#: distance of the wrist centre from axis 1, times the robot's size, below which the
+#: shoulder is Singular.
 SINGULAR_TOL = 1e-6
 #: |sin| of the elbow angle below which the arm counts as stretched or folded: the
 #: distance shoulder -> wrist resolves the bend only to second order, so the elbow
@@ -79,7 +74,11 @@ class OPWGeometry:
     order: EulerOrder     # ROT_ZYZ or ROT_ZYX after the change of basis
     s6: float             # C b6 = s6 * (z or x)
     M_tip: Array          # TIP rotation in frame 4 at zero wrist angles
-    size: float           # length scale of the tolerances [mm]
+    size: float           # length scale of the tolerances [mm]: |P2| + l2 + l3 + |c_tip|,
+    #                       the same in every description of one robot
+    R0: Array             # rotation of the frame before axis 1 (the base) (3, 3)
+    posts: Array          # constant rotation after each of axes 1..3 (3, 3, 3)
+    axes: tuple[int, int, int]  # local axis (0 x, 1 y, 2 z) of the motions of axes 1..3
 
     @property
     def l2(self) -> float:
@@ -201,320 +200,63 @@ def _geometry(robot: Robot) -> OPWGeometry:
     else:
         raise _refuse(robot, "axis 6 is neither parallel nor perpendicular to axis 4")
     M_tip = R4.T @ tipA[:3, :3]
-    return OPWGeometry(A, c_tip, alpha, b, s2, s3, P2, L2v, L3v, C, order, s6, M_tip, size)
+    # the arm's rotation chain (axes 1..3) in base coordinates, from the same link frames
+    Rb = before[:4, :3, :3]
+    posts = np.stack([Rb[i].T @ Rb[i + 1] for i in range(3)])
+    size = float(max(1.0, np.hypot(*P2) + np.hypot(*L2v) + np.hypot(*L3v)
+                     + np.linalg.norm(c_tip)))
+    return OPWGeometry(A, c_tip, alpha, b, s2, s3, P2, L2v, L3v, C, order, s6, M_tip, size,
+                       Rb[0].copy(), posts, (int(axes[0]), int(axes[1]), int(axes[2])))
 
 
-def _ang(v: Array) -> Array:
-    return np.arctan2(v[..., 1], v[..., 0])
+def _params(robot: Robot) -> Array:
+    """The geometry as the kernel's parameter array (layout: er_dvlp._kernels.opw)."""
+    K = load("opw")
+    g = geometry(robot)
+    P = np.zeros(K.NP)
+    P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
+    P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip
+    P[K.P_K:K.P_K + 9] = (g.C @ g.M_tip).T.ravel()
+    P[K.P_C:K.P_C + 9] = g.C.ravel()
+    P[K.P_P2:K.P_P2 + 2] = g.P2
+    P[K.P_L2V:K.P_L2V + 2] = g.L2v
+    P[K.P_L3V:K.P_L3V + 2] = g.L3v
+    P[K.P_L2], P[K.P_L3] = g.l2, g.l3
+    u0 = np.array([np.cos(g.alpha), np.sin(g.alpha)])
+    P[K.P_E0:K.P_E0 + 2] = (u0[1], -u0[0])  # u x z, horizontal
+    P[K.P_DELTA] = float(np.arctan2(g.L3v[1], g.L3v[0]) - np.arctan2(g.L2v[1], g.L2v[0]))
+    P[K.P_ALPHA], P[K.P_B] = g.alpha, g.b
+    P[K.P_S2], P[K.P_S3], P[K.P_S6] = g.s2, g.s3, g.s6
+    P[K.P_ZYZ] = 1.0 if g.order == EulerOrder.ZYZ else 0.0
+    P[K.P_SING] = SINGULAR_TOL * g.size
+    P[K.P_REACH] = REACH_TOL
+    P[K.P_R0:K.P_R0 + 9] = g.R0.ravel()
+    for i in range(3):
+        at = K.P_CHAIN + 10 * i
+        P[at] = g.axes[i]
+        P[at + 1:at + 10] = g.posts[i].T.ravel()  # new column j = sum_l post[l, j] col_l
+    P[K.P_DIR:K.P_DIR + 6] = robot.directions
+    P[K.P_OFF:K.P_OFF + 6] = robot.offsets
+    P[K.P_BIAS:K.P_BIAS + 6] = robot._bias  # type: ignore[attr-defined]
+    P[K.P_LO:K.P_LO + 6] = robot.lower
+    P[K.P_HI:K.P_HI + 6] = robot.upper
+    P.setflags(write=False)
+    return P
 
 
-def _wrap(x: Array) -> Array:
-    """Angles into [-pi, pi)."""
-    return x - (2.0 * np.pi) * np.floor((x + np.pi) * (0.5 / np.pi))
-
-
-def _wrist_angles(G: Array, B: Array, order: EulerOrder) -> tuple[Array, Array, Array]:
-    """Angles (a, b, c) of ``Y = G^T @ B`` (``R = Rz(a) Ry(b) R?(c)``), computing only the
-    entries of Y that the decomposition reads. ZYZ: b in [0, pi]; ZYX: b in
-    [-pi/2, pi/2]; at gimbal lock c = 0 (the convention of frame_to_vec_idx)."""
-
-    def y(i: int, j: int) -> Array:
-        return (G[..., 0, i] * B[..., 0, j] + G[..., 1, i] * B[..., 1, j]
-                + G[..., 2, i] * B[..., 2, j])
-
-    if order == EulerOrder.ZYZ:
-        y02, y12, y22 = y(0, 2), y(1, 2), y(2, 2)
-        sb = np.hypot(y02, y12)
-        b = np.arctan2(sb, y22)
-        a = np.arctan2(y12, y02)
-        c = np.arctan2(y(2, 1), -y(2, 0))
-    else:  # ZYX
-        y00, y10, y20 = y(0, 0), y(1, 0), y(2, 0)
-        sb = np.hypot(y00, y10)
-        b = np.arctan2(-y20, sb)
-        a = np.arctan2(y10, y00)
-        c = np.arctan2(y(2, 1), y(2, 2))
-    near = sb < SINGULAR_TOL
-    if np.any(near):
-        # next to gimbal lock a and c alone are noisy: keep c (0 in lock) and take a
-        # from what is left of Y once b and c are undone, as frame_to_vec_idx does
-        idx = np.nonzero(near)
-        full = (*near.shape, 3, 3)
-        Yn = np.einsum("...ki,...kj->...ij", np.broadcast_to(G, full)[idx],
-                       np.broadcast_to(B, full)[idx])
-        cn = np.where(sb[idx] < GIMBAL_EPS, 0.0, c[idx])
-        third = 2 if order == EulerOrder.ZYZ else 0
-        rest = Yn @ np.swapaxes(rot(1, b[idx]) @ rot(third, cn), -1, -2)
-        a = a.copy()
-        c = c.copy()
-        a[idx] = np.arctan2(rest[..., 1, 0], rest[..., 0, 0])
-        c[idx] = cn
-    return a, b, c
-
-
-#: Targets per vectorised block: keeps the temporaries in cache and the allocator's
-#: memory reused (a fresh large array costs page faults on every call).
-CHUNK = 4096
+def params(robot: Robot) -> Array:
+    """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
+    return robot.cached("opw-kernel", lambda: _params(robot))  # type: ignore[no-any-return]
 
 
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
-    """All 8 configurations of N targets: ``bTt (N, 4, 4)`` -> ``q (N, 8, 6)``,
-    ``warnings (N, 8)``. Joint values in rad, inside the travel ranges where a +-360
-    alternative allows."""
-    g = geometry(robot)
+    """All 8 configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
+    ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
+    alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
     T = np.asarray(bTt, dtype=np.float64)
-    n = T.shape[0]
-    if n <= CHUNK:
-        return _solve(robot, g, T)
-    q = np.empty((n, 8, 6))
-    w = np.empty((n, 8), dtype=np.int64)
-    for i in range(0, n, CHUNK):  # blocks of CHUNK poses, each fully vectorised
-        q[i:i + CHUNK], w[i:i + CHUNK] = _solve(robot, g, T[i:i + CHUNK])
-    return q, w
+    if T.ndim != 3 or T.shape[1:] != (4, 4):
+        raise KinematicsError(f"{robot.name}: solver 17 takes targets (N, 4, 4), "
+                              f"got shape {T.shape}")
+    return load("opw").solve(T, params(robot))  # type: ignore[no-any-return]
 
 
-def _solve(robot: Robot, g: OPWGeometry, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
-    T = invT(g.A) @ bTt  # targets in frame A
-    n = T.shape[0]
-    c = (T[:, :3, :3] @ g.c_tip) + T[:, :3, 3]  # wrist centres (N, 3)
-    tol = SINGULAR_TOL * g.size
-
-    # axis 1: shoulder front (+kappa) / back (-kappa)
-    r = np.hypot(c[:, 0], c[:, 1])
-    psi = np.arctan2(c[:, 1], c[:, 0])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(r > 0, g.b / r, np.sign(g.b) * np.inf)
-    kappa = np.arccos(np.clip(np.nan_to_num(ratio, nan=0.0), -1.0, 1.0))
-    shoulder_unreach = r < abs(g.b) - GEOM_TOL * g.size
-    shoulder_singular = np.sqrt(np.maximum(r * r - g.b * g.b, 0.0)) < tol
-    m1 = np.stack([psi - g.alpha + kappa, psi - g.alpha - kappa], axis=1)  # (N, 2)
-
-    # axes 2, 3 in the arm plane for each shoulder solution
-    cs, sn = np.cos(m1), np.sin(m1)
-    cx = cs * c[:, None, 0] + sn * c[:, None, 1]  # Rz(-m1) c, x and y
-    cy = -sn * c[:, None, 0] + cs * c[:, None, 1]
-    u0 = np.array([np.cos(g.alpha), np.sin(g.alpha)])
-    e0 = np.array([u0[1], -u0[0]])  # u x z, horizontal
-    W = np.stack([np.broadcast_to(c[:, None, 2], cx.shape), cx * e0[0] + cy * e0[1]], -1)
-    d = W - g.P2  # (N, 2, 2)
-    D = np.hypot(d[..., 0], d[..., 1])
-    l2, l3 = g.l2, g.l3
-    reach_tol = GEOM_TOL * g.size
-    elbow_unreach = (D > l2 + l3 + reach_tol) | (D < abs(l2 - l3) - reach_tol)
-    acos_e = np.pi - sssa(D, l2, l3)  # exterior elbow angle, precise when nearly flat
-    elbow_singular = np.abs(np.sin(acos_e)) < ELBOW_TOL  # stretched or folded
-    delta = float(_ang(g.L3v) - _ang(g.L2v))
-    # elbow up: sin(phi') > 0 in front, < 0 in back (module docstring)
-    side = np.array([1.0, -1.0])[None, :, None]  # shoulder front / back
-    phi_p = side * np.array([1.0, -1.0])[None, None, :] * acos_e[..., None]  # (N, 2, 2)
-    phi = phi_p - delta
-    V0 = g.L2v[0] + np.cos(phi) * g.L3v[0] - np.sin(phi) * g.L3v[1]
-    V1 = g.L2v[1] + np.sin(phi) * g.L3v[0] + np.cos(phi) * g.L3v[1]
-    rot2 = _ang(d)[..., None] - np.arctan2(V1, V0)  # 2D rotation of axis 2
-    m2 = g.s2 * rot2
-    m3 = g.s3 * phi
-    m1e = np.broadcast_to(m1[..., None], m2.shape)
-
-    # frames before axis 4 (after axis 3) for the 4 arm solutions, from the robot's chain
-    bias = robot._bias  # type: ignore[attr-defined]
-    m_arm = np.stack([m1e, m2, m3], axis=-1).reshape(-1, 3)
-    F4, _ = robot._run(m_arm, 3)
-    # Y = C R4^T R_t M^T C^T = G^T B with G = R4 C^T, B = R_t (C M)^T (both batched
-    # as one (3N, 3) @ (3, 3) product)
-    G = (F4[:, :3, :3].reshape(-1, 3) @ g.C.T).reshape(n, 2, 2, 3, 3)
-    K = (g.C @ g.M_tip).T
-    B = (bTt[:, :3, :3].reshape(-1, 3) @ K).reshape(n, 1, 1, 3, 3)
-    m4, m5, m6 = _wrist_angles(G, B, g.order)
-    m6 = g.s6 * m6
-    if g.order == EulerOrder.ZYZ:
-        wrist_singular = np.abs(np.sin(m5)) < SINGULAR_TOL
-        f4, f5, f6 = m4 + np.pi, -m5, m6 + np.pi * g.s6
-    else:
-        wrist_singular = np.abs(np.cos(m5)) < SINGULAR_TOL
-        f4, f5, f6 = m4 + np.pi, np.pi - m5, m6 + np.pi * g.s6
-    m = np.zeros((n, 2, 2, 2, 6))
-    m[..., 0] = m1e[..., None]
-    m[..., 1] = m2[..., None]
-    m[..., 2] = m3[..., None]
-    m[..., 3] = np.stack([m4, f4], -1)
-    m[..., 4] = np.stack([m5, f5], -1)
-    m[..., 5] = np.stack([m6, f6], -1)
-    q = robot.q_from_theta(m - bias)
-    # wrist bit 0 = no flip: sin(q5) >= 0 in joint values
-    swap = np.sin(q[..., 0, 4]) < 0
-    q = np.where(swap[..., None, None], q[..., ::-1, :], q)
-    q = q.reshape(n, 8, 6)
-    rotary = robot.rotary
-    q = np.where(rotary, _wrap(q), q)
-    q, inside = travel_range_alternative(q, robot.lower, robot.upper, rotary)
-
-    unreach = (shoulder_unreach[:, None] | elbow_unreach)[:, :, None, None]
-    unreach = np.broadcast_to(unreach, (n, 2, 2, 2)).reshape(n, 8)
-    singular = (shoulder_singular[:, None] | elbow_singular)[:, :, None, None] | \
-        wrist_singular[..., None]
-    singular = np.broadcast_to(singular, (n, 2, 2, 2)).reshape(n, 8)
-    warn = np.full((n, 8), int(Warn.OK), dtype=np.int64)
-    warn[singular] = int(Warn.SINGULAR)
-    warn[~np.all(inside, axis=-1)] = int(Warn.SWE_EXCEED)
-    warn[unreach] = int(Warn.UNREACH)
-    return q, warn
-
-
-# --- one target in Python floats ---------------------------------------------------
-#
-# The same solution as _solve, written out for a single target: some 200 numpy calls on
-# tiny arrays cost ~400 us, the arithmetic itself ~50 us. tests/test_solver_opw.py holds
-# both paths to the same answers.
-
-TWO_PI = 2.0 * math.pi
-
-
-def _py(g: OPWGeometry) -> dict[str, Any]:
-    """The geometry as Python floats (cached with it)."""
-    Ainv = invT(g.A)
-    K = (g.C @ g.M_tip).T
-    return {
-        "Ainv": Ainv[:3].tolist(), "c_tip": g.c_tip.tolist(), "C": g.C.tolist(),
-        "K": K.tolist(), "P2": g.P2.tolist(), "L2v": g.L2v.tolist(), "L3v": g.L3v.tolist(),
-        "l2": g.l2, "l3": g.l3, "e0": [math.sin(g.alpha), -math.cos(g.alpha)],
-        "delta": math.atan2(g.L3v[1], g.L3v[0]) - math.atan2(g.L2v[1], g.L2v[0]),
-    }
-
-
-def _sssa1(a: float, b: float, c: float) -> float:
-    """Scalar Kahan sssa (frames.sssa for one triangle)."""
-    if a >= b + c:
-        return math.pi
-    if a <= abs(b - c):
-        return 0.0
-    big, small = max(b, c), min(b, c)
-    mu = a - (big - small) if small >= a else small - (big - a)
-    num = ((big - small) + a) * mu
-    den = (big + (small + a)) * ((big - a) + small)
-    return 2.0 * math.atan(math.sqrt(max(num, 0.0) / den))
-
-
-def _wrist1(cols: list[list[float]], Bc: list[list[float]], C: list[list[float]],
-            zyz: bool) -> tuple[float, float, float]:
-    """Wrist angles of Y = C R4^T B, R4's columns ``cols[0..2]``, B's columns ``Bc``."""
-    Z = [[cols[l][0] * Bc[j][0] + cols[l][1] * Bc[j][1] + cols[l][2] * Bc[j][2]
-          for j in range(3)] for l in range(3)]  # R4^T B
-
-    def y(i: int, j: int) -> float:
-        ci = C[i]
-        return ci[0] * Z[0][j] + ci[1] * Z[1][j] + ci[2] * Z[2][j]
-
-    if zyz:
-        y02, y12 = y(0, 2), y(1, 2)
-        sb = math.hypot(y02, y12)
-        b = math.atan2(sb, y(2, 2))
-        a = math.atan2(y12, y02)
-        c = math.atan2(y(2, 1), -y(2, 0))
-    else:
-        y00, y10 = y(0, 0), y(1, 0)
-        sb = math.hypot(y00, y10)
-        b = math.atan2(-y(2, 0), sb)
-        a = math.atan2(y10, y00)
-        c = math.atan2(y(2, 1), y(2, 2))
-    if sb < SINGULAR_TOL:  # as _wrist_angles: a from what is left once b, c are undone
-        c = 0.0 if sb < GIMBAL_EPS else c
-        Y = np.array([[y(i, j) for j in range(3)] for i in range(3)])
-        rest = Y @ (rot(1, b) @ rot(2 if zyz else 0, c)).T
-        a = math.atan2(rest[1, 0], rest[0, 0])
-    return a, b, c
-
-
-def _in_range1(v: float, lo: float, hi: float, rotary: bool) -> tuple[float, bool]:
-    """Scalar travel_range_alternative for one joint."""
-    if lo - RANGE_EPS <= v <= hi + RANGE_EPS:
-        return v, True
-    if not rotary or not math.isfinite(lo):
-        return v, False
-    alt = lo + (v - lo) % TWO_PI
-    if alt - TWO_PI >= lo - RANGE_EPS:
-        alt -= TWO_PI
-    return (alt, True) if alt <= hi + RANGE_EPS else (v, False)
-
-
-def solve_one(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
-    """All 8 configurations of one target ``(4, 4)``: ``q (8, 6)``, ``warnings (8,)``;
-    the same answers as :func:`solve` (to rounding), ~8x faster for one target."""
-    g = geometry(robot)
-    p = robot.cached("opw-py", lambda: _py(g))
-    T = np.asarray(bTt, dtype=np.float64).tolist()
-    (a00, a01, a02, a03), (a10, a11, a12, a13), (a20, a21, a22, a23) = p["Ainv"]
-    t0, t1, t2 = T[0], T[1], T[2]
-    # target in frame A: the wrist centre c = RA c_tip + PA
-    ct0, ct1, ct2 = p["c_tip"]
-    w_base = [t[0] * ct0 + t[1] * ct1 + t[2] * ct2 + t[3] for t in (t0, t1, t2)]
-    c = [a00 * w_base[0] + a01 * w_base[1] + a02 * w_base[2] + a03,
-         a10 * w_base[0] + a11 * w_base[1] + a12 * w_base[2] + a13,
-         a20 * w_base[0] + a21 * w_base[1] + a22 * w_base[2] + a23]
-    tol = SINGULAR_TOL * g.size
-    r = math.hypot(c[0], c[1])
-    psi = math.atan2(c[1], c[0])
-    ratio = g.b / r if r > 0 else (math.copysign(math.inf, g.b) if g.b else 0.0)
-    kappa = math.acos(min(1.0, max(-1.0, ratio)))
-    shoulder_unreach = r < abs(g.b) - GEOM_TOL * g.size
-    shoulder_singular = math.sqrt(max(r * r - g.b * g.b, 0.0)) < tol
-    l2, l3, delta = p["l2"], p["l3"], p["delta"]
-    e0, P2, L2v, L3v = p["e0"], p["P2"], p["L2v"], p["L3v"]
-    C, K = p["C"], p["K"]
-    # B = R_t (C M)^T in base coordinates, by columns
-    Bc = [[t0[0] * K[0][j] + t0[1] * K[1][j] + t0[2] * K[2][j],
-           t1[0] * K[0][j] + t1[1] * K[1][j] + t1[2] * K[2][j],
-           t2[0] * K[0][j] + t2[1] * K[1][j] + t2[2] * K[2][j]] for j in range(3)]
-    bias = robot._py_dob[2]  # type: ignore[attr-defined]
-    d_, o_, _ = robot._py_dob  # type: ignore[attr-defined]
-    zyz = g.order == EulerOrder.ZYZ
-    reach_tol = GEOM_TOL * g.size
-    lo, hi = robot._py_range  # type: ignore[attr-defined]
-    rotary = robot._py_rotary  # type: ignore[attr-defined]
-    qs: list[list[float]] = []
-    warns: list[int] = []
-    for side in (1.0, -1.0):
-        m1 = psi - g.alpha + side * kappa
-        cs, sn = math.cos(m1), math.sin(m1)
-        cx = cs * c[0] + sn * c[1]
-        cy = -sn * c[0] + cs * c[1]
-        W = (c[2], cx * e0[0] + cy * e0[1])
-        d = (W[0] - P2[0], W[1] - P2[1])
-        D = math.hypot(d[0], d[1])
-        elbow_unreach = D > l2 + l3 + reach_tol or D < abs(l2 - l3) - reach_tol
-        acos_e = math.pi - _sssa1(D, l2, l3)
-        elbow_singular = abs(math.sin(acos_e)) < ELBOW_TOL
-        for up in (1.0, -1.0):
-            phi = side * up * acos_e - delta
-            cp, sp = math.cos(phi), math.sin(phi)
-            V0 = L2v[0] + cp * L3v[0] - sp * L3v[1]
-            V1 = L2v[1] + sp * L3v[0] + cp * L3v[1]
-            rot2 = math.atan2(d[1], d[0]) - math.atan2(V1, V0)
-            m2, m3 = g.s2 * rot2, g.s3 * phi
-            cols = robot._py_cols([m1, m2, m3])
-            m4, m5, m6 = _wrist1(cols, Bc, C, zyz)
-            m6 *= g.s6
-            wrist_singular = (abs(math.sin(m5)) if zyz else abs(math.cos(m5))) < SINGULAR_TOL
-            if zyz:
-                flip = (m4 + math.pi, -m5, m6 + math.pi * g.s6)
-            else:
-                flip = (m4 + math.pi, math.pi - m5, m6 + math.pi * g.s6)
-            pair = []
-            for a4, a5, a6 in ((m4, m5, m6), flip):
-                m = (m1, m2, m3, a4, a5, a6)
-                pair.append([d_[i] * (m[i] - bias[i] + o_[i]) for i in range(6)])
-            if math.sin(pair[0][4]) < 0:  # bit 0 = no flip: sin(q5) >= 0
-                pair.reverse()
-            bad_reach = shoulder_unreach or elbow_unreach
-            sing = shoulder_singular or elbow_singular or wrist_singular
-            for qk in pair:
-                inside = True
-                for i in range(6):
-                    v = qk[i]
-                    if rotary[i]:
-                        v -= TWO_PI * math.floor((v + math.pi) / TWO_PI)
-                    qk[i], ok = _in_range1(v, lo[i], hi[i], rotary[i])
-                    inside = inside and ok
-                qs.append(qk)
-                warns.append(int(Warn.UNREACH) if bad_reach else int(Warn.SWE_EXCEED)
-                             if not inside else int(Warn.SINGULAR) if sing else int(Warn.OK))
-    return np.array(qs), np.array(warns, dtype=np.int64)

@@ -8,7 +8,9 @@ directions. A SCARA can turn its tool only about the vertical: a target whose ap
 is tilted against it more than 1e-6 rad is Unreach (nothing is silently projected).
 
 Configuration 0 is the right arm (the forearm turned counter-clockwise from the upper
-arm, seen from above: the elbow right of the line base -> tool), 1 the left arm.
+arm, seen from above: the elbow right of the line base -> tool), 1 the left arm. The
+solution runs in one compiled kernel (:mod:`er_dvlp._kernels.scara`); the reach tolerance
+is the absolute :data:`~er_dvlp.solvers._common.REACH_TOL` (mm).
 """
 
 from __future__ import annotations
@@ -19,13 +21,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._kernels import load
 from ..errors import KinematicsError
-from ..frames import invT, sssa, travel_range_alternative
+from ..frames import invT
 from ..hookspecs import hookimpl
 from ..robot import Robot
-from ..warnings import Warn
-from ._common import single_and_batch
-from .opw import ELBOW_TOL, GEOM_TOL, _align, _wrap
+from ._common import REACH_TOL, register_builtin, single_and_batch
+from .opw import GEOM_TOL, _align
 
 __all__ = ["CONFIG_LABELS", "NAME", "NUMBER", "solve"]
 
@@ -93,42 +95,45 @@ def _geometry(robot: Robot) -> ScaraGeometry:
     return ScaraGeometry(A, signs, L1v, L2v, c_tip, float(c[2]), tipA[:3, :3], size)
 
 
-def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
-    """Both configurations of N targets: ``(N, 4, 4)`` -> ``q (N, 2, 4)``, ``(N, 2)``."""
+def _params(robot: Robot) -> Array:
+    """The geometry as the kernel's parameter array (layout: er_dvlp._kernels.scara)."""
+    K = load("scara")
     g = geometry(robot)
-    T = invT(g.A) @ np.asarray(bTt, dtype=np.float64)
-    n = T.shape[0]
-    c = T[:, :3, :3] @ g.c_tip + T[:, :3, 3]
-    D = np.hypot(c[:, 0], c[:, 1])
-    l1, l2 = float(np.hypot(*g.L1v)), float(np.hypot(*g.L2v))
-    acos_e = np.pi - sssa(D, l1, l2)  # exterior elbow angle, precise when nearly flat
-    tol = GEOM_TOL * g.size
-    unreach = (D > l1 + l2 + tol) | (D < abs(l1 - l2) - tol)
-    singular = np.abs(np.sin(acos_e)) < ELBOW_TOL
-    delta = np.arctan2(g.L2v[1], g.L2v[0]) - np.arctan2(g.L1v[1], g.L1v[0])
-    phi = np.stack([acos_e, -acos_e], axis=1) - delta  # (N, 2): right, left arm
-    V0 = g.L1v[0] + np.cos(phi) * g.L2v[0] - np.sin(phi) * g.L2v[1]
-    V1 = g.L1v[1] + np.sin(phi) * g.L2v[0] + np.cos(phi) * g.L2v[1]
-    rot1 = np.arctan2(c[:, 1], c[:, 0])[:, None] - np.arctan2(V1, V0)
-    # orientation: the rest must be a turn about z
-    Dl = T[:, :3, :3] @ g.R_tip0.T
-    tilt = np.hypot(Dl[:, 0, 2], Dl[:, 1, 2])
-    unreach = unreach | (tilt > TILT_TOL)
-    psi = np.arctan2(Dl[:, 1, 0], Dl[:, 0, 0])[:, None]
-    m = np.empty((n, 2, 4))
-    m[..., 0] = g.signs[0] * rot1
-    m[..., 1] = g.signs[1] * phi
-    m[..., 2] = g.signs[2] * (c[:, 2] - g.z0)[:, None]
-    m[..., 3] = g.signs[3] * (psi - rot1 - phi)
-    bias = robot._bias  # type: ignore[attr-defined]
-    q = robot.q_from_theta(m - bias)
-    q = np.where(robot.rotary, _wrap(q), q)
-    q, inside = travel_range_alternative(q, robot.lower, robot.upper, robot.rotary)
-    warn = np.full((n, 2), int(Warn.OK), dtype=np.int64)
-    warn[np.broadcast_to(singular[:, None], (n, 2))] = int(Warn.SINGULAR)
-    warn[~np.all(inside, axis=-1)] = int(Warn.SWE_EXCEED)
-    warn[np.broadcast_to(unreach[:, None], (n, 2))] = int(Warn.UNREACH)
-    return q, warn
+    P = np.zeros(K.NP)
+    P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
+    P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip
+    P[K.P_RTIP0:K.P_RTIP0 + 9] = g.R_tip0.ravel()
+    P[K.P_L1V:K.P_L1V + 2] = g.L1v
+    P[K.P_L2V:K.P_L2V + 2] = g.L2v
+    P[K.P_L1], P[K.P_L2] = float(np.hypot(*g.L1v)), float(np.hypot(*g.L2v))
+    P[K.P_DELTA] = float(np.arctan2(g.L2v[1], g.L2v[0]) - np.arctan2(g.L1v[1], g.L1v[0]))
+    P[K.P_Z0] = g.z0
+    P[K.P_SIGN:K.P_SIGN + 4] = g.signs
+    P[K.P_REACH] = REACH_TOL
+    P[K.P_TILT] = TILT_TOL
+    P[K.P_DIR:K.P_DIR + 4] = robot.directions
+    P[K.P_OFF:K.P_OFF + 4] = robot.offsets
+    P[K.P_BIAS:K.P_BIAS + 4] = robot._bias  # type: ignore[attr-defined]
+    P[K.P_LO:K.P_LO + 4] = robot.lower
+    P[K.P_HI:K.P_HI + 4] = robot.upper
+    P[K.P_ROT:K.P_ROT + 4] = robot.rotary
+    P.setflags(write=False)
+    return P
+
+
+def params(robot: Robot) -> Array:
+    """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
+    return robot.cached("scara-kernel", lambda: _params(robot))  # type: ignore[no-any-return]
+
+
+def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
+    """Both configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
+    ``q (N, 2, 4)`` [rad, mm] and ``warnings (N, 2)``. One target is a batch of one."""
+    T = np.asarray(bTt, dtype=np.float64)
+    if T.ndim != 3 or T.shape[1:] != (4, 4):
+        raise KinematicsError(f"{robot.name}: solver {NUMBER} takes targets (N, 4, 4), "
+                              f"got shape {T.shape}")
+    return load("scara").solve(T, params(robot))  # type: ignore[no-any-return]
 
 
 inverse, inverse_batch = single_and_batch(solve)
@@ -136,4 +141,5 @@ inverse, inverse_batch = single_and_batch(solve)
 
 @hookimpl
 def er_register_kinematics(register: Any) -> None:
-    register(slot=NUMBER, name=NAME, inverse=inverse, configs=2, inverse_batch=inverse_batch)
+    register_builtin(register, slot=NUMBER, name=NAME, inverse=inverse, configs=2,
+                     inverse_batch=inverse_batch, labels=CONFIG_LABELS)
