@@ -16,7 +16,7 @@ import math
 
 import numba
 
-__all__ = ["GIMBAL_EPS", "RANGE_EPS", "range1", "sssa1", "wrap1"]
+__all__ = ["GIMBAL_EPS", "RANGE_EPS", "range1", "sssa1", "sssa_cs", "wrap1"]
 
 #: The values of er_dvlp.frames (kept here so that kernels never import numpy helpers).
 GIMBAL_EPS = 1e-12
@@ -47,9 +47,37 @@ def sssa1(x: float, y: float, z: float) -> float:
 
 
 @numba.njit(cache=True, inline="always")
+def sssa_cs(x: float, y: float, z: float) -> tuple[float, float, float]:
+    """:func:`sssa1` and the cosine and sine of the angle, from the half-angle tangent
+    t of Kahan's formula (no further trigonometry): ``(angle, cos, sin)``."""
+    if x != x or y != y or z != z:
+        return math.nan, math.nan, math.nan
+    if x <= abs(y - z):
+        return 0.0, 1.0, 0.0
+    if x >= y + z:
+        return math.pi, -1.0, 0.0
+    big = max(y, z)
+    small = min(y, z)
+    if small >= x:
+        mu = x - (big - small)
+    else:
+        mu = small - (big - x)
+    num = ((big - small) + x) * mu
+    den = (big + (small + x)) * ((big - x) + small)
+    t = math.sqrt(max(num, 0.0) / den)
+    if t > 1e100:
+        return 2.0 * math.atan(t), -1.0, 2.0 / t
+    t2 = t * t
+    return 2.0 * math.atan(t), (1.0 - t2) / (1.0 + t2), (2.0 * t) / (1.0 + t2)
+
+
+@numba.njit(cache=True, inline="always")
 def wrap1(x: float) -> float:
     """Angle x [rad] into [-pi, pi)."""
-    return x - TWO_PI * math.floor((x + math.pi) * HALF_INV_PI)
+    y = (x + math.pi) * HALF_INV_PI
+    if y >= 0.0 and y < 1.0:
+        return x  # floor(y) == 0
+    return x - TWO_PI * math.floor(y)
 
 
 @numba.njit(cache=True, inline="always")

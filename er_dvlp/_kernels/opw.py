@@ -18,7 +18,7 @@ import numba
 import numpy as np
 from numba import float64, int64, prange, types
 
-from ._scalar import GIMBAL_EPS, range1, sssa1, wrap1
+from ._scalar import GIMBAL_EPS, range1, sssa_cs, wrap1
 
 __all__ = ["NP", "PARALLEL_MIN", "solve"]
 
@@ -42,14 +42,19 @@ P_S6 = 48
 P_ZYZ = 49      # 1.0: wrist ZYZ, 0.0: ZYX
 P_SING = 50     # shoulder singularity distance [mm]
 P_REACH = 51    # reach tolerance [mm]
-P_R0 = 52       # rotation of the base frame, 3 x 3 row-major
-P_CHAIN = 61    # joints 1..3: axis (0, 1, 2), then the constant rotation, 3 x 3 row-major
+P_R0T = 52      # R0^T, R0 the rotation of the base frame, 3 x 3 row-major
+P_AX = 61       # local axes (0 x, 1 y, 2 z) of the motions of axes 1..3 (3)
+P_POST1T = 64   # Post1^T, Post2^T: the constant rotations after axes 1 and 2, transposed
+P_POST2T = 73
+P_C3 = 82       # C Post3^T
 P_DIR = 91      # joint directions (6)
 P_OFF = 97      # joint offsets (6)
 P_BIAS = 103    # DH theta of each joint (6)
 P_LO = 109      # travel ranges (6 + 6)
 P_HI = 115
-NP = 121        # length of P
+P_CDELTA = 121  # cos and sin of P_DELTA
+P_SDELTA = 122
+NP = 123        # length of P
 
 SINGULAR_TOL = 1e-6
 ELBOW_TOL = 1e-5
@@ -58,34 +63,61 @@ PARALLEL_MIN = 256
 BLOCK = 64
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
            w: np.ndarray) -> None:
     """The 8 configurations of targets i0..i1-1 into q, w (scratch allocated once)."""
-    B = np.empty((3, 3))
-    R = np.empty((3, 3))
-    tmp = np.empty((3, 3))
+    X = np.empty((3, 3))
+    X1 = np.empty((3, 3))
+    X3 = np.empty((3, 3))
     Y = np.empty((3, 3))
     qq = np.empty(6)
     qf = np.empty(6)
-    m = np.empty(6)
     for i in range(i0, i1):
-        _one(T, P, i, q, w, B, R, tmp, Y, qq, qf, m)
+        _one(T, P, i, q, w, X, X1, X3, Y, qq, qf)
 
 
-@numba.njit(cache=True)
-def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, B: np.ndarray,
-         R: np.ndarray, tmp: np.ndarray, Y: np.ndarray, qq: np.ndarray, qf: np.ndarray,
-         m: np.ndarray) -> None:
-    """The 8 configurations of target i into q[i], w[i]."""
-    t = T[i]
+@numba.njit(cache=True, inline="always")
+def _turn_rows(M: np.ndarray, ax: int, c: float, s: float) -> None:
+    """M <- Rot(ax, angle)^T M for cos, sin of the angle (rows u, v of M turn)."""
+    u = (ax + 1) % 3
+    v = (ax + 2) % 3
+    for j in range(3):
+        mu = M[u, j]
+        mv = M[v, j]
+        M[u, j] = c * mu + s * mv
+        M[v, j] = c * mv - s * mu
+
+
+@numba.njit(cache=True, inline="always")
+def _times(P: np.ndarray, at: int, M: np.ndarray, out: np.ndarray) -> None:
+    """out <- A M for the 3 x 3 matrix A stored row-major in P[at:at + 9]."""
+    for r in range(3):
+        a0 = P[at + 3 * r]
+        a1 = P[at + 3 * r + 1]
+        a2 = P[at + 3 * r + 2]
+        for j in range(3):
+            out[r, j] = a0 * M[0, j] + a1 * M[1, j] + a2 * M[2, j]
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, X: np.ndarray,
+         X1: np.ndarray, X3: np.ndarray, Y: np.ndarray, qq: np.ndarray,
+         qf: np.ndarray) -> None:
+    """The 8 configurations of target i into q[i], w[i].
+
+    The wrist rotation is ``Y = C R3^T R_t K`` with ``R3`` the rotation after axis 3,
+    ``R3 = R0 Rot1(m1) Post1 Rot2(m2) Post2 Rot3(m3) Post3``, evaluated from the right:
+    ``X = R0^T R_t K`` once, ``X1 = Post1^T Rot1^T X`` per shoulder, then
+    ``Y = (C Post3^T) Rot3^T Post2^T Rot2^T X1`` per elbow.
+    """
     # wrist centre in the base frame, then in frame A
     c0 = P[P_CTIP]
     c1 = P[P_CTIP + 1]
     c2 = P[P_CTIP + 2]
-    wb0 = t[0, 0] * c0 + t[0, 1] * c1 + t[0, 2] * c2 + t[0, 3]
-    wb1 = t[1, 0] * c0 + t[1, 1] * c1 + t[1, 2] * c2 + t[1, 3]
-    wb2 = t[2, 0] * c0 + t[2, 1] * c1 + t[2, 2] * c2 + t[2, 3]
+    wb0 = T[i, 0, 0] * c0 + T[i, 0, 1] * c1 + T[i, 0, 2] * c2 + T[i, 0, 3]
+    wb1 = T[i, 1, 0] * c0 + T[i, 1, 1] * c1 + T[i, 1, 2] * c2 + T[i, 1, 3]
+    wb2 = T[i, 2, 0] * c0 + T[i, 2, 1] * c1 + T[i, 2, 2] * c2 + T[i, 2, 3]
     a = P_AINV
     cx0 = P[a] * wb0 + P[a + 1] * wb1 + P[a + 2] * wb2 + P[a + 3]
     cy0 = P[a + 4] * wb0 + P[a + 5] * wb1 + P[a + 6] * wb2 + P[a + 7]
@@ -93,18 +125,21 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, B: 
     b = P[P_B]
     reach = P[P_REACH]
     zyz = P[P_ZYZ] != 0.0
+    s2 = P[P_S2]
+    s3 = P[P_S3]
     s6 = P[P_S6]
     l2 = P[P_L2]
     l3 = P[P_L3]
 
-    # B = R_t K (base coordinates)
+    # X = R0^T R_t K: first R_t K into X1, then R0^T (stored row-major) times it
     for r in range(3):
         for j in range(3):
-            B[r, j] = (t[r, 0] * P[P_K + j] + t[r, 1] * P[P_K + 3 + j]
-                       + t[r, 2] * P[P_K + 6 + j])
+            X1[r, j] = (T[i, r, 0] * P[P_K + j] + T[i, r, 1] * P[P_K + 3 + j]
+                        + T[i, r, 2] * P[P_K + 6 + j])
+    _times(P, P_R0T, X1, X)
 
     # axis 1: shoulder front (+kappa) / back (-kappa)
-    rr = math.hypot(cx0, cy0)
+    rr = math.sqrt(cx0 * cx0 + cy0 * cy0)
     psi = math.atan2(cy0, cx0)
     if rr > 0.0:
         ratio = b / rr
@@ -127,59 +162,51 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, B: 
         cy = -sn * cx0 + cs * cy0
         d0 = cz0 - P[P_P2]
         d1 = (cx * P[P_E0] + cy * P[P_E0 + 1]) - P[P_P2 + 1]
-        D = math.hypot(d0, d1)
+        D = math.sqrt(d0 * d0 + d1 * d1)
         elbow_unreach = D > l2 + l3 + reach or D < abs(l2 - l3) - reach
-        acos_e = math.pi - sssa1(D, l2, l3)
-        elbow_singular = abs(math.sin(acos_e)) < ELBOW_TOL
+        # exterior elbow angle acos_e = pi - gamma, precise when nearly flat
+        gamma, cg, sg = sssa_cs(D, l2, l3)
+        acos_e = math.pi - gamma
+        elbow_singular = abs(sg) < ELBOW_TOL  # |sin(acos_e)|
         ang_d = math.atan2(d1, d0)
+        for r in range(3):
+            for j in range(3):
+                X3[r, j] = X[r, j]
+        _turn_rows(X3, int(P[P_AX]), cs, sn)
+        _times(P, P_POST1T, X3, X1)
         for e in range(2):
             up = 1.0 if e == 0 else -1.0
-            phi = side * up * acos_e - P[P_DELTA]
-            cp = math.cos(phi)
-            sp = math.sin(phi)
+            sigma = side * up
+            phi = sigma * acos_e - P[P_DELTA]
+            # cos, sin of phi: cos(acos_e) = -cg, sin(acos_e) = sg
+            cp = -cg * P[P_CDELTA] + sigma * sg * P[P_SDELTA]
+            sp = sigma * sg * P[P_CDELTA] + cg * P[P_SDELTA]
             V0 = P[P_L2V] + cp * P[P_L3V] - sp * P[P_L3V + 1]
             V1 = P[P_L2V + 1] + sp * P[P_L3V] + cp * P[P_L3V + 1]
-            m2 = P[P_S2] * (ang_d - math.atan2(V1, V0))
-            m3 = P[P_S3] * phi
-            # rotation after axis 3: the chain of the first three joints
+            m2 = s2 * (ang_d - math.atan2(V1, V0))
+            m3 = s3 * phi
+            # cos and sin of m2 from the two directions it is the difference of
+            nv = D * math.sqrt(V0 * V0 + V1 * V1)
+            if nv > 0.0:
+                c_2 = (d0 * V0 + d1 * V1) / nv
+                s_2 = s2 * ((d1 * V0 - d0 * V1) / nv)
+            else:
+                c_2 = math.cos(m2)
+                s_2 = math.sin(m2)
             for r in range(3):
                 for j in range(3):
-                    R[r, j] = P[P_R0 + 3 * r + j]
-            for k in range(3):
-                mk = m1 if k == 0 else (m2 if k == 1 else m3)
-                base = P_CHAIN + 10 * k
-                ax = int(P[base])
-                u = (ax + 1) % 3
-                v = (ax + 2) % 3
-                ck = math.cos(mk)
-                sk = math.sin(mk)
-                for r in range(3):
-                    ru = R[r, u]
-                    rv = R[r, v]
-                    R[r, u] = ck * ru + sk * rv
-                    R[r, v] = ck * rv - sk * ru
-                for r in range(3):
-                    for j in range(3):
-                        tmp[r, j] = (P[base + 1 + 3 * j] * R[r, 0] + P[base + 2 + 3 * j] * R[r, 1]
-                                     + P[base + 3 + 3 * j] * R[r, 2])
-                for r in range(3):
-                    for j in range(3):
-                        R[r, j] = tmp[r, j]
-            # Y = G^T B with G = R C^T: Y[i, j] = sum_k (C R^T)[i, k] B[k, j]
-            for r in range(3):
-                for j in range(3):
-                    tmp[r, j] = (P[P_C + 3 * r] * R[j, 0] + P[P_C + 3 * r + 1] * R[j, 1]
-                                 + P[P_C + 3 * r + 2] * R[j, 2])  # G^T = C R^T
-            for r in range(3):
-                for j in range(3):
-                    Y[r, j] = tmp[r, 0] * B[0, j] + tmp[r, 1] * B[1, j] + tmp[r, 2] * B[2, j]
+                    Y[r, j] = X1[r, j]
+            _turn_rows(Y, int(P[P_AX + 1]), c_2, s_2)
+            _times(P, P_POST2T, Y, X3)
+            _turn_rows(X3, int(P[P_AX + 2]), cp, s3 * sp)
+            _times(P, P_C3, X3, Y)
             if zyz:
-                sb = math.hypot(Y[0, 2], Y[1, 2])
+                sb = math.sqrt(Y[0, 2] * Y[0, 2] + Y[1, 2] * Y[1, 2])
                 m5 = math.atan2(sb, Y[2, 2])
                 m4 = math.atan2(Y[1, 2], Y[0, 2])
                 m6 = math.atan2(Y[2, 1], -Y[2, 0])
             else:
-                sb = math.hypot(Y[0, 0], Y[1, 0])
+                sb = math.sqrt(Y[0, 0] * Y[0, 0] + Y[1, 0] * Y[1, 0])
                 m5 = math.atan2(-Y[2, 0], sb)
                 m4 = math.atan2(Y[1, 0], Y[0, 0])
                 m6 = math.atan2(Y[2, 1], Y[2, 2])
@@ -199,45 +226,52 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, B: 
                 m4 = math.atan2(Y[1, 0] * r0 + Y[1, 1] * r1 + Y[1, 2] * r2,
                                 Y[0, 0] * r0 + Y[0, 1] * r1 + Y[0, 2] * r2)
             m6 = s6 * m6
-            if zyz:
-                wrist_singular = abs(math.sin(m5)) < SINGULAR_TOL
-                f5 = -m5
-            else:
-                wrist_singular = abs(math.cos(m5)) < SINGULAR_TOL
-                f5 = math.pi - m5
-            f4 = m4 + math.pi
-            f6 = m6 + math.pi * s6
-            m[0] = m1
-            m[1] = m2
-            m[2] = m3
-            for wr in range(2):
-                if wr == 0:
-                    m[3], m[4], m[5] = m4, m5, m6
-                    out = qq
-                else:
-                    m[3], m[4], m[5] = f4, f5, f6
-                    out = qf
-                for j in range(6):
-                    out[j] = P[P_DIR + j] * ((m[j] - P[P_BIAS + j]) + P[P_OFF + j])
+            # |sin q5| (ZYZ) or |cos q5| (ZYX) below SINGULAR_TOL: sb is that value
+            wrist_singular = sb < SINGULAR_TOL
+            f5 = -m5 if zyz else math.pi - m5
+            qq[0] = qf[0] = _joint(P, 0, m1)
+            qq[1] = qf[1] = _joint(P, 1, m2)
+            qq[2] = qf[2] = _joint(P, 2, m3)
+            qq[3] = _joint(P, 3, m4)
+            qq[4] = _joint(P, 4, m5)
+            qq[5] = _joint(P, 5, m6)
+            qf[3] = _joint(P, 3, m4 + math.pi)
+            qf[4] = _joint(P, 4, f5)
+            qf[5] = _joint(P, 5, m6 + math.pi * s6)
             unreach = shoulder_unreach or elbow_unreach
             singular = shoulder_singular or elbow_singular or wrist_singular
-            swap = math.sin(qq[4]) < 0.0  # wrist bit 0 = no flip: sin(q5) >= 0
-            k0 = 4 * s + 2 * e
-            for wr in range(2):
-                src = qq if (wr == 0) != swap else qf
-                inside = True
-                for j in range(6):
-                    val, ok = range1(wrap1(src[j]), P[P_LO + j], P[P_HI + j], True)
-                    q[i, k0 + wr, j] = val
-                    inside = inside and ok
-                if unreach:
-                    w[i, k0 + wr] = UNREACH
-                elif not inside:
-                    w[i, k0 + wr] = SWE_EXCEED
-                elif singular:
-                    w[i, k0 + wr] = SINGULAR
-                else:
-                    w[i, k0 + wr] = OK
+            # wrist bit 0 = no flip: sin(q5) >= 0
+            k_nf = 4 * s + 2 * e
+            k_f = k_nf + 1
+            if math.sin(qq[4]) < 0.0:
+                k_nf, k_f = k_f, k_nf
+            _put(P, qq, q, w, i, k_nf, unreach, singular)
+            _put(P, qf, q, w, i, k_f, unreach, singular)
+
+
+@numba.njit(cache=True, inline="always")
+def _joint(P: np.ndarray, j: int, mj: float) -> float:
+    """Joint value of motion value mj: ``q = direction * (m - bias + offset)``."""
+    return P[P_DIR + j] * ((mj - P[P_BIAS + j]) + P[P_OFF + j])
+
+
+@numba.njit(cache=True, inline="always")
+def _put(P: np.ndarray, src: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int,
+         unreach: bool, singular: bool) -> None:
+    """Configuration k of target i: joints wrapped and in range, and its warning."""
+    inside = True
+    for j in range(6):
+        val, ok = range1(wrap1(src[j]), P[P_LO + j], P[P_HI + j], True)
+        q[i, k, j] = val
+        inside = inside and ok
+    if unreach:
+        w[i, k] = UNREACH
+    elif not inside:
+        w[i, k] = SWE_EXCEED
+    elif singular:
+        w[i, k] = SINGULAR
+    else:
+        w[i, k] = OK
 
 
 # targets in any layout, read-only or not; the parameters read-only

@@ -225,16 +225,17 @@ def _params(robot: Robot) -> Array:
     u0 = np.array([np.cos(g.alpha), np.sin(g.alpha)])
     P[K.P_E0:K.P_E0 + 2] = (u0[1], -u0[0])  # u x z, horizontal
     P[K.P_DELTA] = float(np.arctan2(g.L3v[1], g.L3v[0]) - np.arctan2(g.L2v[1], g.L2v[0]))
+    P[K.P_CDELTA], P[K.P_SDELTA] = np.cos(P[K.P_DELTA]), np.sin(P[K.P_DELTA])
     P[K.P_ALPHA], P[K.P_B] = g.alpha, g.b
     P[K.P_S2], P[K.P_S3], P[K.P_S6] = g.s2, g.s3, g.s6
     P[K.P_ZYZ] = 1.0 if g.order == EulerOrder.ZYZ else 0.0
     P[K.P_SING] = SINGULAR_TOL * g.size
     P[K.P_REACH] = REACH_TOL
-    P[K.P_R0:K.P_R0 + 9] = g.R0.ravel()
-    for i in range(3):
-        at = K.P_CHAIN + 10 * i
-        P[at] = g.axes[i]
-        P[at + 1:at + 10] = g.posts[i].T.ravel()  # new column j = sum_l post[l, j] col_l
+    P[K.P_R0T:K.P_R0T + 9] = g.R0.T.ravel()
+    P[K.P_AX:K.P_AX + 3] = g.axes
+    P[K.P_POST1T:K.P_POST1T + 9] = g.posts[0].T.ravel()
+    P[K.P_POST2T:K.P_POST2T + 9] = g.posts[1].T.ravel()
+    P[K.P_C3:K.P_C3 + 9] = (g.C @ g.posts[2].T).ravel()
     P[K.P_DIR:K.P_DIR + 6] = robot.directions
     P[K.P_OFF:K.P_OFF + 6] = robot.offsets
     P[K.P_BIAS:K.P_BIAS + 6] = robot._bias  # type: ignore[attr-defined]
