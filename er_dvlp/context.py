@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import NoActiveRobotError
-from .frames import travel_range_alternative
+from .frames import _hk, travel_range_alternative
 from .robot import DHParams, Robot
 from .warnings import WARN_CNFG
 
@@ -236,7 +236,18 @@ def rob_kin_chk_travel_range(q: ArrayLike) -> tuple[Array, NDArray[np.bool_]]:
     Returns ``(q_in, ok)``: ``q_in`` with each rotary joint outside its range replaced
     by the +-360 deg alternative that lies inside, where one exists; ``ok`` ``(...)``
     True where every joint then lies inside. Give ``WARN_SWE_EXCEED`` where not ok.
+    One float64 joint vector takes a compiled shortcut (~1 us): ``q_in`` a new array,
+    ``ok`` a numpy bool.
     """
     r = current().robot
+    if type(q) is np.ndarray and q.ndim == 1 and q.dtype is _F64 and q.shape[0] == r.dofs:
+        L = r._cache.get("travel-ranges")
+        if L is None:
+            L = r.cached("travel-ranges", lambda: np.stack([r.lower, r.upper, r.rotary]))
+        q_in, ok = _hk().travel(q, L)
+        return q_in, (np.True_ if ok else np.False_)
     q_in, inside = travel_range_alternative(q, r.lower, r.upper, r.rotary)
     return q_in, np.all(inside, axis=-1)
+
+
+_F64 = np.dtype(np.float64)

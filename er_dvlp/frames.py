@@ -11,6 +11,14 @@ Conventions (see ``docs/conventions.md``):
 * Euler/Cardan angles ``(a, b, c)`` in order ``ROT_IJK`` mean the *intrinsic*
   product ``R = R_I(a) @ R_J(b) @ R_K(c)``: ``ROT_ZYZ`` is the wrist of a 6-axis arm,
   ``ROT_ZYX`` is KUKA's A, B, C.
+
+One input, fast: ``sssa``, ``ssa``, ``sas`` and ``rob_kin_rot`` take a shortcut in plain
+``math`` for Python or numpy scalars (and return a Python float, or a new 4x4 array), and
+``R_mal_R``, ``T_mal_T``, ``mul_invT_T``, ``invT``, ``frame_to_vec_idx``,
+``vec_idx_to_frame``, ``check_frame`` and ``orthonormalize`` one for a single float64
+frame (or angle vector) through a compiled kernel (``er_dvlp._kernels.helpers``, loaded on
+first use), ~1 us a call where numpy's fixed cost is several; batches take the numpy
+code. The two paths give the same values to rounding.
 """
 
 from __future__ import annotations
@@ -39,6 +47,7 @@ __all__ = [
     "frame_to_xyzabc",
     "invT",
     "mul_invT_T",
+    "orthonormalize",
     "parallel_trapezoid",
     "rob_kin_rot",
     "rot",
@@ -90,12 +99,36 @@ class EulerOrder(IntEnum):
 
 
 ROT_XYZ, ROT_XZY, ROT_YXZ, ROT_YZX, ROT_ZXY, ROT_ZYX = (EulerOrder(i) for i in range(6))
+_AXES = tuple(o.axes for o in EulerOrder)
 ROT_XYX, ROT_XZX, ROT_YXY, ROT_YZY, ROT_ZXZ, ROT_ZYZ = (EulerOrder(i) for i in range(6, 12))
 __all__ += [f"ROT_{o.name}" for o in EulerOrder]
 
 
 def _f64(x: ArrayLike) -> Array:
     return np.asarray(x, dtype=np.float64)
+
+
+_F64 = np.dtype(np.float64)
+#: Types of one number that the scalar shortcuts take (np.float64 is a float subclass,
+#: but its arithmetic is slower than float's: it is converted first).
+_NUM = frozenset({float, int, np.float64, np.float32, np.int64, np.int32})
+_EYE4 = np.eye(4)
+_helpers = None
+
+
+def _hk():  # type: ignore[no-untyped-def]
+    """The helper kernels (numba), imported on first use."""
+    global _helpers
+    if _helpers is None:
+        from ._kernels import load
+
+        _helpers = load("helpers")
+    return _helpers
+
+
+def _frame1(A: object) -> bool:
+    """True for one float64 4x4 array (the compiled single-frame shortcut)."""
+    return type(A) is np.ndarray and A.dtype is _F64 and A.shape == (4, 4)  # type: ignore[attr-defined]
 
 
 def rot(axis: int, angle: ArrayLike) -> Array:
@@ -128,6 +161,15 @@ def rob_kin_rot(axis: int, angle: ArrayLike) -> Array:
 
     Returns ``(..., 4, 4)`` with zero position.
     """
+    if type(angle) in _NUM and axis in (0, 1, 2) and type(axis) is not bool:
+        c, s = math.cos(angle), math.sin(angle)  # type: ignore[arg-type]
+        T = _EYE4.copy()
+        u, v = (axis + 1) % 3, (axis + 2) % 3
+        T[u, u] = c
+        T[v, v] = c
+        T[v, u] = s
+        T[u, v] = -s
+        return T
     return _frame_from(rot(axis, angle))
 
 
@@ -148,16 +190,22 @@ def _rotation_part(R: ArrayLike) -> Array:
 
 def R_mal_R(A: ArrayLike, B: ArrayLike) -> Array:
     """Rotation product ``R_A @ R_B`` as a frame with zero position (EASY-ROB ``R_mal_R``)."""
+    if _frame1(A) and _frame1(B):
+        return _hk().mul_rot(A, B)  # type: ignore[no-any-return]
     return _frame_from(_rotation_part(A) @ _rotation_part(B))
 
 
 def T_mal_T(A: ArrayLike, B: ArrayLike) -> Array:
     """Frame product ``A @ B`` (EASY-ROB ``T_mal_T``)."""
+    if _frame1(A) and _frame1(B):
+        return _hk().mul(A, B)  # type: ignore[no-any-return]
     return _f64(A) @ _f64(B)
 
 
 def invT(T: ArrayLike) -> Array:
     """Inverse of homogeneous frame(s): ``[R^T, -R^T p]``."""
+    if _frame1(T):
+        return _hk().inv(T)  # type: ignore[no-any-return]
     T = _f64(T)
     Rt = np.swapaxes(T[..., :3, :3], -1, -2)
     return _frame_from(Rt, -(Rt @ T[..., :3, 3:4])[..., 0])
@@ -165,6 +213,8 @@ def invT(T: ArrayLike) -> Array:
 
 def mul_invT_T(A: ArrayLike, B: ArrayLike) -> Array:
     """``A^-1 @ B`` without a general inverse (EASY-ROB ``mul_invT_T``)."""
+    if _frame1(A) and _frame1(B):
+        return _hk().mul_inv(A, B)  # type: ignore[no-any-return]
     A = _f64(A)
     B = _f64(B)
     Rt = np.swapaxes(A[..., :3, :3], -1, -2)
@@ -196,6 +246,16 @@ def frame_to_vec_idx(R: ArrayLike, idx: int | EulerOrder) -> Array:
     ``GIMBAL_EPS`` only ``a`` and ``c`` together are defined; then ``c = 0`` and
     ``a`` carries the whole rotation. For the ZYZ wrist this means q6 = 0 at q5 = 0.
     """
+    if type(R) is np.ndarray and R.dtype is _F64 and R.shape in ((4, 4), (3, 3)) \
+            and type(idx) in (int, EulerOrder) and 0 <= idx < 12:
+        i, j, k = _AXES[idx]
+        return _hk().frame_to_vec(R, i, j, k)  # type: ignore[no-any-return]
+    return _frame_to_vec(R, idx)
+
+
+def _frame_to_vec(R: ArrayLike, idx: int | EulerOrder) -> Array:
+    """:func:`frame_to_vec_idx` in numpy (also what printing a pose uses: commands that
+    solve nothing compile nothing)."""
     order = EulerOrder(idx)
     M = _rotation_part(R)
     i, j, k = order.axes
@@ -225,6 +285,16 @@ def frame_to_vec_idx(R: ArrayLike, idx: int | EulerOrder) -> Array:
 
 def vec_idx_to_frame(vec: ArrayLike, idx: int | EulerOrder) -> Array:
     """Inverse of :func:`frame_to_vec_idx`: angles ``(..., 3)`` -> frame ``(..., 4, 4)``."""
+    if type(vec) is np.ndarray and vec.dtype is _F64 and vec.shape == (3,) \
+            and type(idx) in (int, EulerOrder) and 0 <= idx < 12:
+        i, j, k = _AXES[idx]
+        return _hk().vec_to_frame(vec, i, j, k)  # type: ignore[no-any-return]
+    return _vec_to_frame(vec, idx)
+
+
+def _vec_to_frame(vec: ArrayLike, idx: int | EulerOrder) -> Array:
+    """:func:`vec_idx_to_frame` in numpy (also what robot files use: loading a robot
+    never compiles anything)."""
     order = EulerOrder(idx)
     v = _f64(vec)
     if v.shape[-1:] != (3,):
@@ -235,12 +305,12 @@ def vec_idx_to_frame(vec: ArrayLike, idx: int | EulerOrder) -> Array:
 
 def abc_to_frame(abc: ArrayLike) -> Array:
     """KUKA A, B, C [rad] -> rotation frame: ``R = Rz(A) Ry(B) Rx(C)``."""
-    return vec_idx_to_frame(abc, ROT_ZYX)
+    return _vec_to_frame(abc, ROT_ZYX)
 
 
 def frame_to_abc(T: ArrayLike) -> Array:
     """Frame -> KUKA A, B, C [rad] (``ROT_ZYX``; B in [-pi/2, pi/2])."""
-    return frame_to_vec_idx(T, ROT_ZYX)
+    return _frame_to_vec(T, ROT_ZYX)
 
 
 def xyzabc_to_frame(xyzabc: ArrayLike) -> Array:
@@ -272,23 +342,10 @@ def rotation_angle(A: ArrayLike, B: ArrayLike) -> Array:
     return np.arctan2(s, c)
 
 
-def _one_frame_ok(v: list[list[float]], tol: float) -> bool:
-    """True if one frame passes every check of :func:`check_frame` (else the full check
-    runs and says what is wrong)."""
-    if not all(math.isfinite(x) for row in v for x in row):
-        return False
-    r3 = v[3]
-    if abs(r3[0]) > tol or abs(r3[1]) > tol or abs(r3[2]) > tol or abs(r3[3] - 1.0) > tol:
-        return False
-    (a, b, c, _), (d, e, f, _), (g, h, i, _) = v[0], v[1], v[2]
-    cols = ((a, d, g), (b, e, h), (c, f, i))
-    for j in range(3):
-        for k in range(j, 3):
-            dot = cols[j][0] * cols[k][0] + cols[j][1] * cols[k][1] + cols[j][2] * cols[k][2]
-            if abs(dot - (1.0 if j == k else 0.0)) > tol:
-                return False
-    det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
-    return abs(det - 1.0) <= tol
+_FRAME_ERRORS = {
+    1: "contains NaN or inf",
+    2: "last row must be (0, 0, 0, 1)",
+}
 
 
 def check_frame(T: ArrayLike, name: str = "frame", tol: float = 1e-6) -> Array:
@@ -296,35 +353,79 @@ def check_frame(T: ArrayLike, name: str = "frame", tol: float = 1e-6) -> Array:
 
     Refused: a wrong shape, NaN or inf, a last row other than (0, 0, 0, 1), and a
     rotation part whose ``R^T R`` differs from identity by more than ``tol`` or whose
-    determinant is not +1 within ``tol``.
+    determinant is not +1 within ``tol`` (in that order of precedence over a batch).
+    One pass of a compiled kernel over the frames, ~1 us for one frame.
     """
-    try:
-        A = np.asarray(T, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise FrameError(f"{name}: not a numeric array ({exc})") from None
+    if type(T) is np.ndarray and T.dtype is _F64:
+        A = T
+    else:
+        try:
+            A = np.asarray(T, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise FrameError(f"{name}: not a numeric array ({exc})") from None
     if A.ndim < 2 or A.shape[-2:] != (4, 4):
         raise FrameError(f"{name}: expected shape (..., 4, 4), got {A.shape}")
-    if A.ndim == 2 and _one_frame_ok(A.tolist(), tol):
-        return A  # the common case, checked in Python floats (no array temporaries)
-    if not np.all(np.isfinite(A)):
-        raise FrameError(f"{name}: contains NaN or inf")
-    if np.any(np.abs(A[..., 3, :] - (0.0, 0.0, 0.0, 1.0)) > tol):
-        raise FrameError(f"{name}: last row must be (0, 0, 0, 1)")
-    R = A[..., :3, :3]
-    err = np.abs(np.swapaxes(R, -1, -2) @ R - np.eye(3)).max(axis=(-1, -2))
-    det = np.linalg.det(R)
-    bad = (err > tol) | (np.abs(det - 1.0) > tol)
-    if np.any(bad):
-        where = np.argwhere(np.atleast_1d(bad))[0]
-        at = f" (first at index {tuple(int(x) for x in where)})" if A.ndim > 2 else ""
-        raise FrameError(
-            f"{name}: rotation part is not orthonormal with det +1 within {tol:g}{at}; "
-            "build targets with xyzabc_to_frame or re-orthonormalise them"
-        )
-    return A
+    flat = A[None] if A.ndim == 2 else A.reshape(-1, 4, 4)
+    code, first = _hk().check_frames(flat, float(tol))
+    if code == 0:
+        return A
+    if code in _FRAME_ERRORS:
+        raise FrameError(f"{name}: {_FRAME_ERRORS[code]}")
+    at = ""
+    if A.ndim > 2:
+        where = np.unravel_index(first, A.shape[:-2])
+        at = f" (first at index {tuple(int(x) for x in where)})"
+    raise FrameError(
+        f"{name}: rotation part is not orthonormal with det +1 within {tol:g}{at}; "
+        "build targets with xyzabc_to_frame or re-orthonormalise them (orthonormalize)"
+    )
+
+
+def orthonormalize(T: ArrayLike) -> Array:
+    """The frame(s) ``(..., 4, 4)`` with each rotation part replaced by the nearest
+    rotation (its orthogonal polar factor, the rotation closest in the Frobenius norm),
+    the position kept and the last row set to (0, 0, 0, 1).
+
+    For a rotation part off by e (``R^T R - I`` of size e), the result is orthonormal to
+    rounding and moves each entry by about e/2: what re-orthonormalising a target that
+    :func:`check_frame` accepted (e <= 1e-6) does before it is solved. Newton's iteration
+    ``R <- (R + R^-T) / 2`` in a compiled kernel, 2 or 3 steps there; a rotation part that
+    is not finite, singular or mirrored (det <= 0) raises :class:`FrameError`.
+    """
+    A = T if type(T) is np.ndarray and T.dtype is _F64 else _f64(T)  # type: ignore[union-attr]
+    if A.ndim < 2 or A.shape[-2:] != (4, 4):
+        raise FrameError(f"orthonormalize: expected shape (..., 4, 4), got {A.shape}")
+    out, bad = _hk().orthonormalize(A[None] if A.ndim == 2 else A.reshape(-1, 4, 4))
+    if bad >= 0:
+        at = f" (first at index {tuple(int(x) for x in np.unravel_index(bad, A.shape[:-2]))})" \
+            if A.ndim > 2 else ""
+        raise FrameError(f"orthonormalize: a rotation part is not finite, singular or "
+                         f"mirrored (det <= 0){at}: no rotation is near it")
+    return out[0] if A.ndim == 2 else out.reshape(A.shape)
 
 
 # --- triangle helpers --------------------------------------------------------------
+
+
+def _scalars(*xs: object) -> bool:
+    """True if every x is one finite Python or numpy number (the ``math`` shortcut)."""
+    for x in xs:
+        if type(x) not in _NUM or not math.isfinite(x):  # type: ignore[arg-type]
+            return False
+    return True
+
+
+def _sssa1(x: float, y: float, z: float) -> float:
+    """:func:`sssa` for one finite triangle, the same operations in Python floats."""
+    if x <= abs(y - z):
+        return 0.0
+    if x >= y + z:
+        return math.pi
+    big, small = (y, z) if y >= z else (z, y)
+    mu = x - (big - small) if small >= x else small - (big - x)
+    num = ((big - small) + x) * mu
+    den = (big + (small + x)) * ((big - x) + small)
+    return 2.0 * math.atan(math.sqrt(max(num, 0.0) / den))
 
 
 def sssa(a: ArrayLike, b: ArrayLike, c: ArrayLike) -> Array:
@@ -333,9 +434,13 @@ def sssa(a: ArrayLike, b: ArrayLike, c: ArrayLike) -> Array:
     Kahan's formula for needle-like triangles, accurate to rounding also where the
     triangle is nearly flat (a stretched or folded arm), where the law of cosines,
     ``acos((b^2 + c^2 - a^2) / 2bc)``, loses half the digits. Sides that form no
-    triangle give 0 or pi, as EASY-ROB does: the caller checks reach first and flags
-    ``WARN_UNREACH`` (tutorial stage 01).
+    triangle give 0 (``a <= |b - c|``, folded; this rule wins) or pi (``a >= b + c``,
+    stretched), as EASY-ROB does: the caller checks reach first and flags
+    ``WARN_UNREACH`` (tutorial stage 01). A NaN side gives NaN. Three scalars give a
+    Python float (plain ``math``, < 1 us), arrays an array.
     """
+    if _scalars(a, b, c):
+        return _sssa1(float(a), float(b), float(c))  # type: ignore[arg-type,return-value]
     x, y, z = np.broadcast_arrays(_f64(a), _f64(b), _f64(c))
     big, small = np.maximum(y, z), np.minimum(y, z)  # Kahan: angle C opposite c = x
     mu = np.where(small >= x, x - (big - small), small - (big - x))
@@ -345,23 +450,39 @@ def sssa(a: ArrayLike, b: ArrayLike, c: ArrayLike) -> Array:
         ang = 2.0 * np.arctan(np.sqrt(np.maximum(num, 0.0) / den))
     ang = np.where(x >= y + z, np.pi, ang)  # no triangle: stretched
     ang = np.where(x <= np.abs(y - z), 0.0, ang)  # no triangle: folded
-    return np.nan_to_num(ang, nan=0.0)
+    return np.where(np.isnan(x) | np.isnan(y) | np.isnan(z), np.nan, ang)
 
 
 def ssa(a: ArrayLike, b: ArrayLike, alpha: ArrayLike) -> Array:
     """Angle [rad] opposite side ``b``, from sides a, b and the angle ``alpha`` opposite a.
 
     Law of sines, the acute solution (the ambiguous case's other answer is pi minus it);
-    the sine is clipped to [-1, 1].
+    the sine ``b sin(alpha) / a`` is clipped to [-1, 1] (no such triangle: +-pi/2; a = 0
+    and b sin(alpha) = 0: 0). A NaN input gives NaN. Scalars in, a Python float out.
     """
+    if _scalars(a, b, alpha):
+        num = float(b) * math.sin(alpha)  # type: ignore[arg-type]
+        if a != 0:
+            sv = num / float(a)  # type: ignore[arg-type]
+        elif num == 0:
+            sv = 0.0
+        else:
+            sv = math.copysign(math.inf, num) * math.copysign(1.0, a)  # type: ignore[arg-type]
+        return math.asin(min(1.0, max(-1.0, sv)))  # type: ignore[return-value]
     a, b, alpha = _f64(a), _f64(b), _f64(alpha)
     with np.errstate(divide="ignore", invalid="ignore"):
         s = b * np.sin(alpha) / a
-    return np.arcsin(np.clip(np.nan_to_num(s, nan=0.0), -1.0, 1.0))
+    s = np.where(np.isnan(a) | np.isnan(b) | np.isnan(alpha), np.nan,
+                 np.nan_to_num(s, nan=0.0))
+    return np.arcsin(np.clip(s, -1.0, 1.0))
 
 
 def sas(b: ArrayLike, c: ArrayLike, alpha: ArrayLike) -> Array:
-    """Side opposite the angle ``alpha`` [rad] enclosed by sides b and c."""
+    """Side opposite the angle ``alpha`` [rad] enclosed by sides b and c (law of cosines,
+    never below 0). A NaN input gives NaN. Scalars in, a Python float out."""
+    if _scalars(b, c, alpha):
+        b1, c1 = float(b), float(c)  # type: ignore[arg-type]
+        return math.sqrt(max(0.0, b1 * b1 + c1 * c1 - 2.0 * b1 * c1 * math.cos(alpha)))  # type: ignore[arg-type,return-value]
     b, c, alpha = _f64(b), _f64(c), _f64(alpha)
     return np.sqrt(np.maximum(0.0, b * b + c * c - 2.0 * b * c * np.cos(alpha)))
 

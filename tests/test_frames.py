@@ -64,7 +64,8 @@ def test_frame_to_vec_idx_is_batched():
     out = er.frame_to_vec_idx(T, er.ROT_ZYZ)
     one = np.array([[er.frame_to_vec_idx(T[i, j], er.ROT_ZYZ) for j in range(7)]
                     for i in range(5)])
-    np.testing.assert_array_equal(out, one)
+    # one frame takes the compiled shortcut: the batch's values to rounding
+    np.testing.assert_allclose(out, one, rtol=0, atol=1e-14)
 
 
 def test_kuka_abc_is_zyx():

@@ -1,0 +1,268 @@
+"""Kernels of the frame helpers for ONE input (numba): what a C-style plugin calls per
+configuration, where numpy's fixed cost per call dominates the arithmetic.
+
+:mod:`er_dvlp.frames` and :func:`er_dvlp.context.rob_kin_chk_travel_range` call these on
+a single frame, rotation or joint vector and keep their numpy code for batches; the two
+give the same values (to rounding). Frames are 4 x 4 (columns n, o, a, p), read in any
+memory layout; results are new C-ordered arrays. :func:`check_frames` and
+:func:`orthonormalize` take batches ``(n, 4, 4)`` (one frame is a batch of one).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numba import boolean, float64, int64, types
+
+__all__ = ["check_frames", "frame_to_vec", "inv", "mul", "mul_inv", "mul_rot",
+           "orthonormalize", "travel", "vec_to_frame"]
+
+GIMBAL_EPS = 1e-12
+RANGE_EPS = 1e-9
+TWO_PI = 2.0 * math.pi
+
+F2 = types.Array(float64, 2, "A", readonly=True)
+F3 = types.Array(float64, 3, "A", readonly=True)
+F1 = types.Array(float64, 1, "A", readonly=True)
+OUT2 = float64[:, ::1]
+_OPTS = {"cache": True, "error_model": "numpy"}
+
+
+@numba.njit(OUT2(F2, F2), **_OPTS)
+def mul(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``A @ B`` of two 4 x 4 frames (``T_mal_T``)."""
+    out = np.empty((4, 4))
+    for r in range(4):
+        for c in range(4):
+            out[r, c] = A[r, 0] * B[0, c] + A[r, 1] * B[1, c] + A[r, 2] * B[2, c] \
+                + A[r, 3] * B[3, c]
+    return out
+
+
+@numba.njit(OUT2(F2, F2), **_OPTS)
+def mul_rot(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``R_A @ R_B`` as a frame with zero position (``R_mal_R``); A, B 3 x 3 or 4 x 4."""
+    out = np.zeros((4, 4))
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = A[r, 0] * B[0, c] + A[r, 1] * B[1, c] + A[r, 2] * B[2, c]
+    out[3, 3] = 1.0
+    return out
+
+
+@numba.njit(OUT2(F2), **_OPTS)
+def inv(A: np.ndarray) -> np.ndarray:
+    """Inverse of a frame: ``[R^T, -R^T p]`` (``invT``)."""
+    out = np.zeros((4, 4))
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = A[c, r]
+        out[r, 3] = -(A[0, r] * A[0, 3] + A[1, r] * A[1, 3] + A[2, r] * A[2, 3])
+    out[3, 3] = 1.0
+    return out
+
+
+@numba.njit(OUT2(F2, F2), **_OPTS)
+def mul_inv(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``A^-1 @ B`` of two frames (``mul_invT_T``)."""
+    out = np.zeros((4, 4))
+    d0 = B[0, 3] - A[0, 3]
+    d1 = B[1, 3] - A[1, 3]
+    d2 = B[2, 3] - A[2, 3]
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = A[0, r] * B[0, c] + A[1, r] * B[1, c] + A[2, r] * B[2, c]
+        out[r, 3] = A[0, r] * d0 + A[1, r] * d1 + A[2, r] * d2
+    out[3, 3] = 1.0
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def _rot_entry(axis: int, angle_c: float, angle_s: float, r: int, c: int) -> float:
+    """Entry (r, c) of the elementary rotation about ``axis`` (cos, sin given)."""
+    u = (axis + 1) % 3
+    v = (axis + 2) % 3
+    if r == axis or c == axis:
+        return 1.0 if r == c else 0.0
+    if r == c:
+        return angle_c
+    if r == v and c == u:
+        return angle_s
+    return -angle_s
+
+
+@numba.njit(float64[::1](F2, int64, int64, int64), **_OPTS)
+def frame_to_vec(M: np.ndarray, i: int, j: int, k: int) -> np.ndarray:
+    """Angles (a, b, c) of ``R = R_i(a) R_j(b) R_k(c)`` (``frame_to_vec_idx``, same rules:
+    Cardan b in [-pi/2, pi/2], Euler b in [0, pi], c = 0 in gimbal lock, a from the
+    rest once b and c are undone)."""
+    out = np.empty(3)
+    s = 1.0 if j == (i + 1) % 3 else -1.0  # parity of (i, j, third axis)
+    if i != k:
+        cb = math.hypot(M[i, i], M[i, j])
+        b = math.atan2(s * M[i, k], cb)
+        c = math.atan2(-s * M[i, j], M[i, i])
+        lock = cb < GIMBAL_EPS
+    else:
+        kk = 3 - i - j
+        sb = math.hypot(M[i, j], M[i, kk])
+        b = math.atan2(sb, M[i, i])
+        c = math.atan2(M[i, j], s * M[i, kk])
+        lock = sb < GIMBAL_EPS
+    if lock:
+        c = 0.0
+    # N = R_j(b) R_k(c); rest = M N^T; a = angle about i of rest
+    cb_, sb_ = math.cos(b), math.sin(b)
+    cc_, sc_ = math.cos(c), math.sin(c)
+    N = np.empty((3, 3))
+    for r in range(3):
+        for col in range(3):
+            acc = 0.0
+            for m in range(3):
+                acc += _rot_entry(j, cb_, sb_, r, m) * _rot_entry(k, cc_, sc_, m, col)
+            N[r, col] = acc
+    u = (i + 1) % 3
+    v = (i + 2) % 3
+    rvu = M[v, 0] * N[u, 0] + M[v, 1] * N[u, 1] + M[v, 2] * N[u, 2]
+    ruu = M[u, 0] * N[u, 0] + M[u, 1] * N[u, 1] + M[u, 2] * N[u, 2]
+    out[0] = math.atan2(rvu, ruu)
+    out[1] = b
+    out[2] = c
+    return out
+
+
+@numba.njit(OUT2(F1, int64, int64, int64), **_OPTS)
+def vec_to_frame(v: np.ndarray, i: int, j: int, k: int) -> np.ndarray:
+    """Frame of ``R = R_i(v0) R_j(v1) R_k(v2)`` with zero position (``vec_idx_to_frame``)."""
+    ca, sa = math.cos(v[0]), math.sin(v[0])
+    cb, sb = math.cos(v[1]), math.sin(v[1])
+    cc, sc = math.cos(v[2]), math.sin(v[2])
+    AB = np.empty((3, 3))
+    for r in range(3):
+        for c in range(3):
+            acc = 0.0
+            for m in range(3):
+                acc += _rot_entry(i, ca, sa, r, m) * _rot_entry(j, cb, sb, m, c)
+            AB[r, c] = acc
+    out = np.zeros((4, 4))
+    for r in range(3):
+        for c in range(3):
+            acc = 0.0
+            for m in range(3):
+                acc += AB[r, m] * _rot_entry(k, cc, sc, m, c)
+            out[r, c] = acc
+    out[3, 3] = 1.0
+    return out
+
+
+@numba.njit(types.UniTuple(int64, 2)(F3, float64), **_OPTS)
+def check_frames(T: np.ndarray, tol: float) -> tuple[int, int]:
+    """``(code, index)`` of the check_frame rules over a batch: code 0 all good, 1 NaN or
+    inf somewhere, 2 a last row other than (0, 0, 0, 1), 3 a rotation part not
+    orthonormal with det +1 within tol (index: the first such frame). Codes are ranked
+    1 > 2 > 3 over the whole batch, as the numpy check raises them."""
+    n = T.shape[0]
+    for f in range(n):
+        for r in range(4):
+            for c in range(4):
+                if not math.isfinite(T[f, r, c]):
+                    return 1, f
+    for f in range(n):
+        if abs(T[f, 3, 0]) > tol or abs(T[f, 3, 1]) > tol or abs(T[f, 3, 2]) > tol \
+                or abs(T[f, 3, 3] - 1.0) > tol:
+            return 2, f
+    for f in range(n):
+        bad = False
+        for a in range(3):
+            for b in range(a, 3):
+                dot = T[f, 0, a] * T[f, 0, b] + T[f, 1, a] * T[f, 1, b] \
+                    + T[f, 2, a] * T[f, 2, b]
+                if abs(dot - (1.0 if a == b else 0.0)) > tol:
+                    bad = True
+        det = (T[f, 0, 0] * (T[f, 1, 1] * T[f, 2, 2] - T[f, 1, 2] * T[f, 2, 1])
+               - T[f, 0, 1] * (T[f, 1, 0] * T[f, 2, 2] - T[f, 1, 2] * T[f, 2, 0])
+               + T[f, 0, 2] * (T[f, 1, 0] * T[f, 2, 1] - T[f, 1, 1] * T[f, 2, 0]))
+        if bad or not abs(det - 1.0) <= tol:
+            return 3, f
+    return 0, -1
+
+
+@numba.njit(types.Tuple((float64[:, :, ::1], int64))(F3), **_OPTS)
+def orthonormalize(T: np.ndarray) -> tuple[np.ndarray, int]:
+    """The nearest rotation (polar factor) of each frame's 3 x 3 part, position kept,
+    last row (0, 0, 0, 1): Newton's iteration R <- (R + R^-T) / 2, quadratic. Returns
+    the frames and the index of the first frame whose rotation part is not finite,
+    singular or of negative determinant (its rotation NaN), or -1."""
+    n = T.shape[0]
+    out = np.empty((n, 4, 4))
+    R = np.empty((3, 3))
+    first_bad = -1
+    for f in range(n):
+        for r in range(3):
+            for c in range(3):
+                R[r, c] = T[f, r, c]
+        ok = True
+        for _ in range(30):
+            # cofactor matrix = det * R^-T
+            c00 = R[1, 1] * R[2, 2] - R[1, 2] * R[2, 1]
+            c01 = R[1, 2] * R[2, 0] - R[1, 0] * R[2, 2]
+            c02 = R[1, 0] * R[2, 1] - R[1, 1] * R[2, 0]
+            c10 = R[0, 2] * R[2, 1] - R[0, 1] * R[2, 2]
+            c11 = R[0, 0] * R[2, 2] - R[0, 2] * R[2, 0]
+            c12 = R[0, 1] * R[2, 0] - R[0, 0] * R[2, 1]
+            c20 = R[0, 1] * R[1, 2] - R[0, 2] * R[1, 1]
+            c21 = R[0, 2] * R[1, 0] - R[0, 0] * R[1, 2]
+            c22 = R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0]
+            det = R[0, 0] * c00 + R[0, 1] * c01 + R[0, 2] * c02
+            if not (det > 0.0 and math.isfinite(det)):
+                ok = False
+                break
+            h = 0.5 / det
+            C = ((c00, c01, c02), (c10, c11, c12), (c20, c21, c22))
+            change = 0.0
+            for r in range(3):
+                for c in range(3):
+                    new = 0.5 * R[r, c] + h * C[r][c]
+                    change = max(change, abs(new - R[r, c]))
+                    R[r, c] = new
+            if change < 1e-15:
+                break
+        if not ok and first_bad < 0:
+            first_bad = f
+        for r in range(3):
+            for c in range(3):
+                out[f, r, c] = R[r, c] if ok else math.nan
+            out[f, r, 3] = T[f, r, 3]
+        out[f, 3, 0] = 0.0
+        out[f, 3, 1] = 0.0
+        out[f, 3, 2] = 0.0
+        out[f, 3, 3] = 1.0
+    return out, first_bad
+
+
+@numba.njit(types.Tuple((float64[::1], boolean))(F1, F2), **_OPTS)
+def travel(q: np.ndarray, L: np.ndarray) -> tuple[np.ndarray, bool]:
+    """One joint vector inside its travel ranges where a +-360 deg alternative allows
+    (``travel_range_alternative``): ``(q_in, every joint inside)``. ``L (3, dofs)``:
+    lower limits, upper limits, 1.0 for a rotary joint."""
+    out = np.empty(q.shape[0])
+    all_in = True
+    for j in range(q.shape[0]):
+        v = q[j]
+        lo = L[0, j]
+        hi = L[1, j]
+        if v >= lo - RANGE_EPS and v <= hi + RANGE_EPS:
+            out[j] = v
+            continue
+        if L[2, j] != 0.0 and math.isfinite(lo):
+            alt = lo + (v - lo) % TWO_PI
+            if alt - TWO_PI >= lo - RANGE_EPS:
+                alt -= TWO_PI
+            if alt <= hi + RANGE_EPS:
+                out[j] = alt
+                continue
+        out[j] = v
+        all_in = False
+    return out, all_in
