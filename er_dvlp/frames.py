@@ -425,6 +425,8 @@ def _sssa1(x: float, y: float, z: float) -> float:
     mu = x - (big - small) if small >= x else small - (big - x)
     num = ((big - small) + x) * mu
     den = (big + (small + x)) * ((big - x) + small)
+    if den == 0.0:  # sides below ~1e-154 underflow: NaN, as the array path
+        return math.nan
     return 2.0 * math.atan(math.sqrt(max(num, 0.0) / den))
 
 
@@ -470,7 +472,7 @@ def ssa(a: ArrayLike, b: ArrayLike, alpha: ArrayLike) -> Array:
             sv = math.copysign(math.inf, num) * math.copysign(1.0, a)  # type: ignore[arg-type]
         return math.asin(min(1.0, max(-1.0, sv)))  # type: ignore[return-value]
     a, b, alpha = _f64(a), _f64(b), _f64(alpha)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         s = b * np.sin(alpha) / a
     s = np.where(np.isnan(a) | np.isnan(b) | np.isnan(alpha), np.nan,
                  np.nan_to_num(s, nan=0.0))
