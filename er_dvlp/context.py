@@ -240,7 +240,7 @@ def rob_kin_chk_travel_range(q: ArrayLike) -> tuple[Array, NDArray[np.bool_]]:
     ``ok`` a numpy bool.
     """
     r = current().robot
-    if type(q) is np.ndarray and q.ndim == 1 and q.dtype is _F64 and q.shape[0] == r.dofs:
+    if type(q) is np.ndarray and q.ndim == 1 and q.dtype == _F64 and q.shape[0] == r.dofs:
         L = r._cache.get("travel-ranges")
         if L is None:
             L = r.cached("travel-ranges", lambda: np.stack([r.lower, r.upper, r.rotary]))

@@ -128,7 +128,7 @@ def _hk():  # type: ignore[no-untyped-def]
 
 def _frame1(A: object) -> bool:
     """True for one float64 4x4 array (the compiled single-frame shortcut)."""
-    return type(A) is np.ndarray and A.dtype is _F64 and A.shape == (4, 4)  # type: ignore[attr-defined]
+    return type(A) is np.ndarray and A.dtype == _F64 and A.shape == (4, 4)  # type: ignore[attr-defined]
 
 
 def rot(axis: int, angle: ArrayLike) -> Array:
@@ -246,7 +246,7 @@ def frame_to_vec_idx(R: ArrayLike, idx: int | EulerOrder) -> Array:
     ``GIMBAL_EPS`` only ``a`` and ``c`` together are defined; then ``c = 0`` and
     ``a`` carries the whole rotation. For the ZYZ wrist this means q6 = 0 at q5 = 0.
     """
-    if type(R) is np.ndarray and R.dtype is _F64 and R.shape in ((4, 4), (3, 3)) \
+    if type(R) is np.ndarray and R.dtype == _F64 and R.shape in ((4, 4), (3, 3)) \
             and type(idx) in (int, EulerOrder) and 0 <= idx < 12:
         i, j, k = _AXES[idx]
         return _hk().frame_to_vec(R, i, j, k)  # type: ignore[no-any-return]
@@ -285,7 +285,7 @@ def _frame_to_vec(R: ArrayLike, idx: int | EulerOrder) -> Array:
 
 def vec_idx_to_frame(vec: ArrayLike, idx: int | EulerOrder) -> Array:
     """Inverse of :func:`frame_to_vec_idx`: angles ``(..., 3)`` -> frame ``(..., 4, 4)``."""
-    if type(vec) is np.ndarray and vec.dtype is _F64 and vec.shape == (3,) \
+    if type(vec) is np.ndarray and vec.dtype == _F64 and vec.shape == (3,) \
             and type(idx) in (int, EulerOrder) and 0 <= idx < 12:
         i, j, k = _AXES[idx]
         return _hk().vec_to_frame(vec, i, j, k)  # type: ignore[no-any-return]
@@ -356,7 +356,7 @@ def check_frame(T: ArrayLike, name: str = "frame", tol: float = 1e-6) -> Array:
     determinant is not +1 within ``tol`` (in that order of precedence over a batch).
     One pass of a compiled kernel over the frames, ~1 us for one frame.
     """
-    if type(T) is np.ndarray and T.dtype is _F64:
+    if type(T) is np.ndarray and T.dtype == _F64:
         A = T
     else:
         try:
@@ -392,7 +392,7 @@ def orthonormalize(T: ArrayLike) -> Array:
     ``R <- (R + R^-T) / 2`` in a compiled kernel, 2 or 3 steps there; a rotation part that
     is not finite, singular or mirrored (det <= 0) raises :class:`FrameError`.
     """
-    A = T if type(T) is np.ndarray and T.dtype is _F64 else _f64(T)  # type: ignore[union-attr]
+    A = T if type(T) is np.ndarray and T.dtype == _F64 else _f64(T)  # type: ignore[union-attr]
     if A.ndim < 2 or A.shape[-2:] != (4, 4):
         raise FrameError(f"orthonormalize: expected shape (..., 4, 4), got {A.shape}")
     out, bad = _hk().orthonormalize(A[None] if A.ndim == 2 else A.reshape(-1, 4, 4))
