@@ -1,13 +1,17 @@
 """Benchmarks of er_dvlp (not tests): `python benchmarks/bench.py [section ...]`.
 
-Sections: fk, host, opw, scara, numerical, check, peers (default: all). Prints one
-markdown table per section, with the figures that docs/performance.md records. Each
-figure is the median of several repeats; the machine is whatever runs the script.
+Sections: fk, host, opw, scara, helpers, plugins, start, numerical, check, peers
+(default: all). Prints one markdown table per section, with the figures that
+docs/performance.md records, and the machine's load (``uptime``) under each title: time
+on a quiet machine. Each figure is the median of several repeats.
 """
 
 from __future__ import annotations
 
+import os
+import resource
 import statistics
+import subprocess
 import sys
 import tempfile
 import textwrap
@@ -42,7 +46,18 @@ def row(name: str, value: str, target: str = "", ok: str = "") -> None:
 
 
 def header(title: str) -> None:
-    print(f"\n### {title}\n\n| measure | value | target | met |\n|---|---|---|---|")
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    print(f"\n### {title}\n\nload average {load} (1, 5, 15 min) on {os.cpu_count()} cores\n"
+          "\n| measure | value | target | met |\n|---|---|---|---|")
+
+
+def _threads(n: int | None) -> int:
+    """Set numba's thread count (None: all); the previous count."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(n or numba.config.NUMBA_NUM_THREADS)
+    return before
 
 
 def samples(robot: er.Robot, n: int, seed: int = 0) -> np.ndarray:
@@ -93,24 +108,112 @@ def bench_opw() -> None:
     header("17 - KUKA KR series on the KR 125/2: 8 configurations, warnings, ranges")
     h = er.Host(ROBOTS / "kr125_universal.toml", entry_points=False)
     r = h.robot
-    T = r.forward(samples(r, 100_000))
-    t = timed(lambda: opw.solve(r, T), repeat=3)
-    rate = 1e5 / t
-    row("batch of 100k, poses/s", f"{rate / 1e6:.3f} M", ">= 1.0 M", "yes" if rate >= 1e6 else "no")
+    n = 200_000
+    T = r.forward(samples(r, n))
+    opw.solve(r, T[:1000])
+    for threads, target in ((None, 2.5e6), (1, 1.5e6)):
+        before = _threads(threads)
+        t = timed(lambda: opw.solve(r, T), repeat=5)
+        _threads(before)
+        rate = n / t
+        label = "all threads" if threads is None else "1 thread"
+        row(f"batch of 200k, {label}, poses/s", f"{rate / 1e6:.2f} M",
+            f">= {target / 1e6:.1f} M", "yes" if rate >= target else "no")
     t_host = timed(lambda: h.inverse(T, number=17), repeat=3)
-    row("host.inverse batch of 100k, poses/s", f"{1e5 / t_host / 1e6:.3f} M")
-    t1 = timed(lambda: h.inverse(T[0], number=17), number=500)
-    row("single host.inverse", f"{t1 * 1e6:.0f} us", "<= 10 us", "yes" if t1 <= 10e-6 else "no")
-    tv = timed(lambda: opw.solve(r, T[:1]), number=500)
-    row("the vectorised solver with N = 1 (for comparison)", f"{tv * 1e6:.0f} us")
+    row("host.inverse batch of 200k, poses/s", f"{n / t_host / 1e6:.2f} M")
+    t1 = timed(lambda: h.inverse(T[0], number=17), number=2000)
+    row("single host.inverse", f"{t1 * 1e6:.1f} us", "<= 5 us", "yes" if t1 <= 5e-6 else "no")
+    e = h.entry(17)
+    with er.activate(r):
+        tb = timed(lambda: e.inverse_batch(T[:1]), number=5000)
+    row("inverse_batch of one target (what the host calls)", f"{tb * 1e6:.2f} us", "~1 us")
+    tv = timed(lambda: opw.solve(r, T[:1]), number=5000)
+    row("opw.solve with N = 1", f"{tv * 1e6:.2f} us")
+
+
+def _peak_mb(f: Callable[[], object]) -> float:
+    """Growth of the process's peak resident memory during f() [MB] (Linux: KiB units)."""
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    f()
+    return (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
 
 
 def bench_scara() -> None:
     header("19 - Bosch TurboSCARA on the SR6: 2 configurations")
     r = er.load_robot(ROBOTS / "sr6_dh.toml")
-    T = r.forward(samples(r, 100_000))
+    n = 1_000_000
+    T = r.forward(samples(r, n))
+    scara.solve(r, T[:10])
     t = timed(lambda: scara.solve(r, T), repeat=3)
-    row("batch of 100k, poses/s", f"{1e5 / t / 1e6:.2f} M")
+    row("batch of 1 M, poses/s", f"{n / t / 1e6:.2f} M")
+    result_mb = n * 2 * (4 + 1) * 8 / 2**20
+    peak = _peak_mb(lambda: scara.solve(r, T))
+    row("memory of a batch of 1 M / its result size", f"{peak:.0f} MB / {result_mb:.0f} MB",
+        "<= 2x", "yes" if peak <= 2 * result_mb else "no")
+    t1 = timed(lambda: scara.solve(r, T[:1]), number=5000)
+    row("scara.solve with N = 1", f"{t1 * 1e6:.2f} us")
+
+
+def bench_helpers() -> None:
+    header("Helpers on one input (what a C-style plugin calls per configuration)")
+    A = er.xyzabc_to_frame([1500.0, 300.0, 1600.0, 0.3, 1.0, 0.2])
+    B = er.xyzabc_to_frame([100.0, -20.0, 50.0, -0.4, 0.5, 0.9])
+    rr = np.sqrt(np.float64(2.0e6))
+    q = np.array([0.1, -0.2, 0.3, 4.0, 0.5, -0.6])
+    r = er.load_robot(ROBOTS / "kr125_dh.toml")
+    calls = [("sssa", lambda: er.sssa(rr, 1000.0, 1100.0)),
+             ("ssa", lambda: er.ssa(3.0, 2.0, 0.4)), ("sas", lambda: er.sas(3.0, 2.0, 0.4)),
+             ("rob_kin_rot", lambda: er.rob_kin_rot(2, 0.3)),
+             ("R_mal_R", lambda: er.R_mal_R(A, B)), ("T_mal_T", lambda: er.T_mal_T(A, B)),
+             ("mul_invT_T", lambda: er.mul_invT_T(A, B)), ("invT", lambda: er.invT(A)),
+             ("frame_to_vec_idx", lambda: er.frame_to_vec_idx(A, er.ROT_ZYZ)),
+             ("vec_idx_to_frame", lambda: er.vec_idx_to_frame(q[:3], er.ROT_ZYZ)),
+             ("check_frame", lambda: er.check_frame(A)),
+             ("orthonormalize", lambda: er.frames.orthonormalize(A))]
+    with er.activate(r):
+        calls.append(("rob_kin_chk_travel_range", lambda: er.rob_kin_chk_travel_range(q)))
+        for name, f in calls:
+            t = timed(f, number=20000)
+            row(name, f"{t * 1e6:.2f} us", "<= 1.5 us", "yes" if t <= 1.5e-6 else "no")
+
+
+def bench_plugins() -> None:
+    header("The finished tutorial plugins (user_kin/), one target, all configurations")
+    q = np.array([0.3, -0.4, 0.2, 0.5, 0.6, -0.7])
+    for stem, slot, sub in (("kr125_universal", 10, 0), ("kr125_universal", 11, 0),
+                            ("kr125_dh", 11, 1), ("sr6_universal", 12, 0), ("sr6_dh", 13, 0)):
+        h = er.Host(ROBOTS / f"{stem}.toml")
+        T = h.forward(q[:h.robot.dofs] * np.array([1, 1, 100, 1, 1, 1])[:h.robot.dofs]
+                      if h.robot.dofs == 4 else q)
+        t = timed(lambda h=h, T=T, slot=slot, sub=sub: h.inverse(T, number=slot, sub_id=sub),
+                  number=300)
+        row(f"slot {slot} on {stem} (Sub_ID {sub})", f"{t * 1e6:.0f} us", "<= 150 us",
+            "yes" if t <= 150e-6 else "no")
+
+
+def _run(args: list[str], env: dict[str, str] | None = None) -> float:
+    t = time.perf_counter()
+    subprocess.run(args, check=True, capture_output=True, env=env)
+    return time.perf_counter() - t
+
+
+def bench_start() -> None:
+    header("Start-up: process start to first answer (subprocesses)")
+    exe = str(Path(sys.executable).with_name("er-dvlp"))
+    ik = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10"]
+    sc = [exe, "ik", "sr6_dh", "--pose", "400", "200", "500", "0", "0", "30"]
+    t = _run([sys.executable, "-c", "import er_dvlp"])
+    row("python -c 'import er_dvlp' (no numba)", f"{t:.2f} s")
+    t = _run([exe, "robots"])
+    row("er-dvlp robots (solves nothing: no numba)", f"{t:.2f} s")
+    with tempfile.TemporaryDirectory() as tmp:  # an empty numba cache: a fresh install
+        env = {**os.environ, "NUMBA_CACHE_DIR": tmp}
+        cold = _run(ik, env) + _run(sc, env)
+        row("first calls after install: ik on the KR 125/2 + ik on the SR6 (compiles)",
+            f"{cold:.1f} s", "<= 15 s", "yes" if cold <= 15 else "no")
+        warm = min(_run(ik, env) for _ in range(3))
+        row("later: er-dvlp ik on the KR 125/2 (cached kernels)", f"{warm:.2f} s", "<= 1 s",
+            "yes" if warm <= 1 else "no")
 
 
 def bench_numerical() -> None:
@@ -170,8 +273,9 @@ def bench_peers() -> None:
         peer = popw.Robot(model, degrees=False)
         poses = RigidTransform.from_matrix(T)
         t = timed(lambda: peer.reach(poses), repeat=3)
+        met = "yes" if t >= 25 * t_ours else "no"
         row("py-opw-kinematics Robot.reach, 10k poses (8 branches)", f"{t * 1e3:.1f} ms",
-            "", f"er_dvlp {t / t_ours:.2f}x its speed")
+            ">= 25x", f"er_dvlp {t / t_ours:.1f}x its speed ({met})")
     for name in ("ik_geo", "roboticstoolbox"):
         try:
             __import__(name)
@@ -180,6 +284,7 @@ def bench_peers() -> None:
 
 
 SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "scara": bench_scara,
+            "helpers": bench_helpers, "plugins": bench_plugins, "start": bench_start,
             "numerical": bench_numerical, "check": bench_check, "peers": bench_peers}
 
 if __name__ == "__main__":

@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 from types import ModuleType
 
-__all__ = ["DEPENDS", "load"]
+__all__ = ["DEPENDS", "load", "names", "warm"]
 
 _HERE = Path(__file__).resolve().parent
 _loaded: dict[str, ModuleType] = {}
@@ -79,3 +79,16 @@ def load(name: str) -> ModuleType:
                              f"{time.perf_counter() - t0:.1f} s (cached for next time)\n")
     _loaded[name] = mod
     return mod
+
+
+def names() -> list[str]:
+    """The kernel modules of this package (every ``*.py`` not starting with ``_``)."""
+    return sorted(p.stem for p in _HERE.glob("*.py") if not p.stem.startswith("_"))
+
+
+def warm() -> list[str]:
+    """Compile (or load from the cache) every kernel module: what ``python -m
+    er_dvlp._kernels`` does after an install, so that no later command waits for it."""
+    for name in names():
+        load(name)
+    return names()
