@@ -67,42 +67,51 @@ BLOCK = 64
 def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
            w: np.ndarray) -> None:
     """The 8 configurations of targets i0..i1-1 into q, w (scratch allocated once)."""
-    X = np.empty((3, 3))
-    X1 = np.empty((3, 3))
-    X3 = np.empty((3, 3))
-    Y = np.empty((3, 3))
     qq = np.empty(6)
     qf = np.empty(6)
     for i in range(i0, i1):
-        _one(T, P, i, q, w, X, X1, X3, Y, qq, qf)
+        _one(T, P, i, q, w, qq, qf)
 
 
-@numba.njit(cache=True, inline="always")
-def _turn_rows(M: np.ndarray, ax: int, c: float, s: float) -> None:
-    """M <- Rot(ax, angle)^T M for cos, sin of the angle (rows u, v of M turn)."""
-    u = (ax + 1) % 3
-    v = (ax + 2) % 3
-    for j in range(3):
-        mu = M[u, j]
-        mv = M[v, j]
-        M[u, j] = c * mu + s * mv
-        M[v, j] = c * mv - s * mu
+# 3 x 3 matrices as 9-tuples, row-major: they stay in registers
 
 
-@numba.njit(cache=True, inline="always")
-def _times(P: np.ndarray, at: int, M: np.ndarray, out: np.ndarray) -> None:
-    """out <- A M for the 3 x 3 matrix A stored row-major in P[at:at + 9]."""
-    for r in range(3):
-        a0 = P[at + 3 * r]
-        a1 = P[at + 3 * r + 1]
-        a2 = P[at + 3 * r + 2]
-        for j in range(3):
-            out[r, j] = a0 * M[0, j] + a1 * M[1, j] + a2 * M[2, j]
+@numba.njit(cache=True)
+def _mat(P: np.ndarray, at: int) -> tuple[float, ...]:
+    """The 3 x 3 matrix stored row-major in P[at:at + 9]."""
+    return (P[at], P[at + 1], P[at + 2], P[at + 3], P[at + 4], P[at + 5], P[at + 6],
+            P[at + 7], P[at + 8])
+
+
+@numba.njit(cache=True)
+def _mul(a: tuple[float, ...], b: tuple[float, ...]) -> tuple[float, ...]:
+    """The product a b."""
+    return (a[0] * b[0] + a[1] * b[3] + a[2] * b[6], a[0] * b[1] + a[1] * b[4] + a[2] * b[7],
+            a[0] * b[2] + a[1] * b[5] + a[2] * b[8], a[3] * b[0] + a[4] * b[3] + a[5] * b[6],
+            a[3] * b[1] + a[4] * b[4] + a[5] * b[7], a[3] * b[2] + a[4] * b[5] + a[5] * b[8],
+            a[6] * b[0] + a[7] * b[3] + a[8] * b[6], a[6] * b[1] + a[7] * b[4] + a[8] * b[7],
+            a[6] * b[2] + a[7] * b[5] + a[8] * b[8])
+
+
+@numba.njit(cache=True)
+def _turn(M: tuple[float, ...], ax: int, c: float, s: float) -> tuple[float, ...]:
+    """``Rot(ax, angle)^T M`` for the cosine c and sine s of the angle: with u, v the
+    axes after ax (cyclic), row u becomes c M_u + s M_v and row v c M_v - s M_u."""
+    if ax == 0:
+        return (M[0], M[1], M[2],
+                c * M[3] + s * M[6], c * M[4] + s * M[7], c * M[5] + s * M[8],
+                c * M[6] - s * M[3], c * M[7] - s * M[4], c * M[8] - s * M[5])
+    if ax == 1:
+        return (c * M[0] - s * M[6], c * M[1] - s * M[7], c * M[2] - s * M[8],
+                M[3], M[4], M[5],
+                c * M[6] + s * M[0], c * M[7] + s * M[1], c * M[8] + s * M[2])
+    return (c * M[0] + s * M[3], c * M[1] + s * M[4], c * M[2] + s * M[5],
+            c * M[3] - s * M[0], c * M[4] - s * M[1], c * M[5] - s * M[2],
+            M[6], M[7], M[8])
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, X: np.ndarray,
-         X1: np.ndarray, X3: np.ndarray, Y: np.ndarray, qq: np.ndarray,
+def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq: np.ndarray,
          qf: np.ndarray) -> None:
     """The 8 configurations of target i into q[i], w[i].
 
@@ -130,13 +139,15 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, X: 
     s6 = P[P_S6]
     l2 = P[P_L2]
     l3 = P[P_L3]
-
-    # X = R0^T R_t K: first R_t K into X1, then R0^T (stored row-major) times it
-    for r in range(3):
-        for j in range(3):
-            X1[r, j] = (T[i, r, 0] * P[P_K + j] + T[i, r, 1] * P[P_K + 3 + j]
-                        + T[i, r, 2] * P[P_K + 6 + j])
-    _times(P, P_R0T, X1, X)
+    ax1 = int(P[P_AX])
+    ax2 = int(P[P_AX + 1])
+    ax3 = int(P[P_AX + 2])
+    Rt = (T[i, 0, 0], T[i, 0, 1], T[i, 0, 2], T[i, 1, 0], T[i, 1, 1], T[i, 1, 2],
+          T[i, 2, 0], T[i, 2, 1], T[i, 2, 2])
+    X = _mul(_mat(P, P_R0T), _mul(Rt, _mat(P, P_K)))
+    post1t = _mat(P, P_POST1T)
+    post2t = _mat(P, P_POST2T)
+    c3m = _mat(P, P_C3)
 
     # axis 1: shoulder front (+kappa) / back (-kappa)
     rr = math.sqrt(cx0 * cx0 + cy0 * cy0)
@@ -169,11 +180,7 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, X: 
         acos_e = math.pi - gamma
         elbow_singular = abs(sg) < ELBOW_TOL  # |sin(acos_e)|
         ang_d = math.atan2(d1, d0)
-        for r in range(3):
-            for j in range(3):
-                X3[r, j] = X[r, j]
-        _turn_rows(X3, int(P[P_AX]), cs, sn)
-        _times(P, P_POST1T, X3, X1)
+        X1 = _mul(post1t, _turn(X, ax1, cs, sn))
         for e in range(2):
             up = 1.0 if e == 0 else -1.0
             sigma = side * up
@@ -193,23 +200,17 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, X: 
             else:
                 c_2 = math.cos(m2)
                 s_2 = math.sin(m2)
-            for r in range(3):
-                for j in range(3):
-                    Y[r, j] = X1[r, j]
-            _turn_rows(Y, int(P[P_AX + 1]), c_2, s_2)
-            _times(P, P_POST2T, Y, X3)
-            _turn_rows(X3, int(P[P_AX + 2]), cp, s3 * sp)
-            _times(P, P_C3, X3, Y)
+            Y = _mul(c3m, _turn(_mul(post2t, _turn(X1, ax2, c_2, s_2)), ax3, cp, s3 * sp))
             if zyz:
-                sb = math.sqrt(Y[0, 2] * Y[0, 2] + Y[1, 2] * Y[1, 2])
-                m5 = math.atan2(sb, Y[2, 2])
-                m4 = math.atan2(Y[1, 2], Y[0, 2])
-                m6 = math.atan2(Y[2, 1], -Y[2, 0])
+                sb = math.sqrt(Y[2] * Y[2] + Y[5] * Y[5])
+                m5 = math.atan2(sb, Y[8])
+                m4 = math.atan2(Y[5], Y[2])
+                m6 = math.atan2(Y[7], -Y[6])
             else:
-                sb = math.sqrt(Y[0, 0] * Y[0, 0] + Y[1, 0] * Y[1, 0])
-                m5 = math.atan2(-Y[2, 0], sb)
-                m4 = math.atan2(Y[1, 0], Y[0, 0])
-                m6 = math.atan2(Y[2, 1], Y[2, 2])
+                sb = math.sqrt(Y[0] * Y[0] + Y[3] * Y[3])
+                m5 = math.atan2(-Y[6], sb)
+                m4 = math.atan2(Y[3], Y[0])
+                m6 = math.atan2(Y[7], Y[8])
             if sb < SINGULAR_TOL:
                 # next to gimbal lock m4 and m6 alone are noisy: keep m6 (0 in lock) and
                 # take m4 from what is left once m5 and m6 are undone (frame_to_vec_idx)
@@ -223,8 +224,8 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, X: 
                     r0, r1, r2 = cb * cc, -cb * sc, sbb
                 else:  # row 0 of Ry(m5) Rx(m6)
                     r0, r1, r2 = cb, sbb * sc, sbb * cc
-                m4 = math.atan2(Y[1, 0] * r0 + Y[1, 1] * r1 + Y[1, 2] * r2,
-                                Y[0, 0] * r0 + Y[0, 1] * r1 + Y[0, 2] * r2)
+                m4 = math.atan2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
+                                Y[0] * r0 + Y[1] * r1 + Y[2] * r2)
             m6 = s6 * m6
             # |sin q5| (ZYZ) or |cos q5| (ZYX) below SINGULAR_TOL: sb is that value
             wrist_singular = sb < SINGULAR_TOL
