@@ -6,25 +6,33 @@ Units: the user sees mm and degrees; the API holds mm and radians.
 
 from __future__ import annotations
 
+import argparse
+import difflib
 import json
+import math
 import sys
+import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 import numpy as np
 
-from .errors import ErDvlpError
+from .errors import ErDvlpError, RobotFileError
 from .frames import DEG, RAD, frame_to_xyzabc
 from .robot import Robot, load_robot
 
 __all__ = [
     "SHIPPED_ROBOTS",
+    "Progress",
     "UsageError",
     "emit_json",
+    "finite_float",
     "fmt_vec",
     "joints_to_internal",
     "joints_to_user",
+    "json_safe",
+    "near_names",
     "open_robot",
     "pose_to_user",
     "resolve_robot",
@@ -39,27 +47,57 @@ class UsageError(ErDvlpError):
 
 
 def resolve_robot(arg: str) -> Path:
-    """A robot file path, or the stem of a shipped robot (``kr125_dh``)."""
+    """A robot file path, or the stem of a shipped robot (``kr125_dh``).
+
+    Neither: :class:`RobotFileError` "no such file", naming the shipped robots with a near
+    name (``kr125`` -> ``kr125_dh, kr125_standard, kr125_universal``).
+    """
     p = Path(arg)
     if p.exists():
         return p
     for cand in (SHIPPED_ROBOTS / arg, SHIPPED_ROBOTS / f"{arg}.toml"):
         if cand.exists():
             return cand
-    return p  # load_robot reports "no such file" with the path the user gave
+    near = near_names(p.stem if p.suffix == ".toml" else p.name,
+                      [f.stem for f in SHIPPED_ROBOTS.glob("*.toml")])
+    hint = f" (shipped robots with a near name: {', '.join(near)})" if near else \
+        " (and no shipped robot of that name: er-dvlp robots lists them)"
+    raise RobotFileError(p, None, f"no such file{hint}")
 
 
-def open_robot(arg: str) -> Robot:
-    return load_robot(resolve_robot(arg))
+def near_names(word: str, names: Sequence[str], n: int = 5) -> list[str]:
+    """Names that start with ``word``, else the closest ones by difflib, sorted."""
+    prefix = sorted(x for x in names if x.startswith(word))
+    return prefix[:n] if prefix else sorted(difflib.get_close_matches(word, names, n, 0.6))
 
 
-def joints_to_internal(robot: Robot, values: Sequence[float]) -> np.ndarray:
-    """deg/mm from the command line -> rad/mm."""
+def open_robot(arg: str, *, allow_outside_plugins: bool = False) -> Robot:
+    """The robot of a FILE argument (a path or a shipped stem)."""
+    return load_robot(resolve_robot(arg), allow_outside_plugins=allow_outside_plugins)
+
+
+def finite_float(text: str) -> float:
+    """argparse type: a finite number (``inf`` and ``nan`` are refused, naming the option)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return v
+
+
+def joints_to_internal(robot: Robot, values: Sequence[float], option: str = "--q"
+                       ) -> np.ndarray:
+    """deg/mm from the command line -> rad/mm; ``option`` names the option in messages."""
     if len(values) != robot.dofs:
-        raise UsageError(f"{robot.name} has {robot.dofs} axes; --q needs {robot.dofs} values, "
-                         f"got {len(values)}")
-    scale = np.where(robot.rotary, RAD, 1.0)
-    return np.asarray(values, dtype=np.float64) * scale
+        raise UsageError(f"{robot.name} has {robot.dofs} axes; {option} needs {robot.dofs} "
+                         f"values, got {len(values)}")
+    v = np.asarray(values, dtype=np.float64)
+    if not np.all(np.isfinite(v)):
+        raise UsageError(f"{option}: every joint value must be a finite number, got "
+                         f"{list(map(float, values))}")
+    return v * np.where(robot.rotary, RAD, 1.0)
 
 
 def joints_to_user(robot: Robot, q: np.ndarray) -> np.ndarray:
@@ -79,5 +117,83 @@ def fmt_vec(v: Sequence[float], width: int = 10, prec: int = 3) -> str:
     return " ".join(f"{(0.0 if abs(x) < tiny else x):{width}.{prec}f}" for x in v)
 
 
+def json_safe(obj: Any) -> Any:
+    """``obj`` with numpy values as Python ones and every NaN / inf float as ``None``
+    (JSON has no NaN or Infinity)."""
+    if isinstance(obj, dict):
+        return {str(k): json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [json_safe(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return json_safe(obj.tolist())
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, float | np.floating):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, Path):
+        return str(obj)
+    return obj
+
+
 def emit_json(obj: dict[str, Any]) -> None:
-    sys.stdout.write(json.dumps(obj) + "\n")
+    """One JSON object on standard output; non-finite numbers become ``null``."""
+    sys.stdout.write(json.dumps(json_safe(obj), allow_nan=False) + "\n")
+
+
+class Progress:
+    """Progress of a long run on standard error, shown once the run has taken more than
+    :attr:`delay` seconds: a redrawn bar on a terminal, one line per phase otherwise.
+
+    Call it as ``progress(phase, done, total)`` (the callback of ``check_kinematics``: a
+    phase is a property name there); ``phases`` lists them all (for "k/n"), ``verb`` and
+    ``unit`` make the line ("checking ok-means-reached (2/9, 100 examples)"). Use it as a
+    context manager, or call :meth:`close`, to end the bar's line.
+    """
+
+    delay: float = 1.0
+
+    def __init__(self, verb: str, unit: str, phases: Sequence[str] = (), *,
+                 quiet: bool = False, stream: TextIO | None = None, tty: bool | None = None,
+                 delay: float | None = None) -> None:
+        self.verb, self.unit, self.phases, self.quiet = verb, unit, list(phases), quiet
+        if delay is not None:
+            self.delay = delay
+        self.stream = stream if stream is not None else sys.stderr
+        self.tty = bool(self.stream.isatty()) if tty is None else tty
+        self.start = time.monotonic()
+        self.done: dict[str, int] = {}
+        self.logged: set[str] = set()
+        self.drawn = False
+
+    def __call__(self, phase: str, done: int, total: int) -> None:
+        if self.quiet or self.done.get(phase) == done:
+            return
+        self.done[phase] = done
+        if time.monotonic() - self.start < self.delay:
+            return
+        n = len(self.phases) or 1
+        k = self.phases.index(phase) if phase in self.phases else 0
+        of = f"{k + 1}/{n}, " if n > 1 else ""
+        if self.tty:
+            frac = (k + (done / total if total else 1.0)) / n
+            self.stream.write(f"\r[{'#' * int(30 * frac):<30}] {self.verb} {phase:<24} "
+                              f"{done:>5}/{total}" + (f" ({k + 1}/{n})" if n > 1 else ""))
+            self.drawn = True
+        elif phase not in self.logged:  # a log, not a redrawn bar
+            self.logged.add(phase)
+            self.stream.write(f"{self.verb} {phase} ({of}{total} {self.unit})\n")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.drawn:
+            self.stream.write("\n")
+            self.stream.flush()
+            self.drawn = False
+
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

@@ -1,7 +1,10 @@
 """The ``er-dvlp`` command line (also ``python -m er_dvlp``).
 
 Units on the command line: mm and degrees; a pose is ``X Y Z A B C`` with
-``R = Rz(A) Ry(B) Rx(C)``. Bad input exits 2 with one message on standard error.
+``R = Rz(A) Ry(B) Rx(C)``. Exit codes: 0 ok; 1 a defect found (a configuration flagged
+reached that misses its target, a trace off its line, a failed check); 2 bad input, one
+message on standard error and no traceback (with ``--json`` also ``{"error", "kind"}`` on
+standard output); 130 interrupted. See docs/cli.md.
 """
 
 from __future__ import annotations
@@ -15,10 +18,13 @@ from typing import Any
 
 import numpy as np
 
+from ._cli_guard import OneLineParser, run_guarded
 from ._format import (
     SHIPPED_ROBOTS,
+    Progress,
     UsageError,
     emit_json,
+    finite_float,
     fmt_vec,
     joints_to_internal,
     joints_to_user,
@@ -26,7 +32,7 @@ from ._format import (
     pose_to_user,
     resolve_robot,
 )
-from .errors import ErDvlpError, FrameError, RobotFileError
+from .errors import RobotFileError
 from .frames import DEG, RAD
 from .robot import Robot, load_robot
 from .warnings import Warn
@@ -37,15 +43,23 @@ __all__ = ["main"]
 #: parsers to the ``sub`` action and sets ``func`` (``args -> exit code``) on each.
 COMMAND_MODULES: tuple[str, ...] = ()
 
+#: A configuration flagged reached (OK, Singular, SWE Exceed) farther than this from its
+#: target, or a jog step farther than this from its commanded point, is a defect (exit 1).
+TOL_MM = 1e-6
+TOL_RAD = 1e-6
+REACHED = (Warn.OK, Warn.SINGULAR, Warn.SWE_EXCEED)
+
 # --- commands ------------------------------------------------------------------------
 
 
 def cmd_robots(args: argparse.Namespace) -> int:
     folder = Path(args.dir) if args.dir else SHIPPED_ROBOTS
+    if not folder.is_dir():
+        raise UsageError(f"--dir {args.dir}: not a folder")
     rows = []
     for path in sorted(folder.glob("*.toml")):
         try:
-            r = load_robot(path)
+            r = load_robot(path, allow_outside_plugins=args.trust_robot_plugins)
         except RobotFileError as exc:
             rows.append({"file": path.name, "error": str(exc)})
             continue
@@ -69,11 +83,20 @@ def cmd_robots(args: argparse.Namespace) -> int:
     return 0
 
 
+def robot_of(args: argparse.Namespace, arg: str) -> Robot:
+    """The robot of a FILE argument, its plugins refused outside its folder unless the
+    user passed --trust-robot-plugins."""
+    return open_robot(arg, allow_outside_plugins=getattr(args, "trust_robot_plugins", False))
+
+
 def cmd_fk(args: argparse.Namespace) -> int:
-    robot = open_robot(args.file)
-    q = joints_to_internal(robot, args.q)
+    robot = robot_of(args, args.file)
+    q = joints_to_internal(robot, args.q, "--q")
     host = make_host(args, robot)  # a 'plugin' robot's forward comes from its plugin
     T = host.forward_tcp(q) if args.tcp else host.forward(q)
+    if not np.all(np.isfinite(T)):
+        raise UsageError(f"--q {' '.join(f'{x:g}' for x in args.q)}: the pose is not finite "
+                         "(joint values too large?)")
     pose = pose_to_user(T)
     what = "TCP" if args.tcp else "TIP"
     if args.json:
@@ -104,13 +127,19 @@ def add_plugin_options(s: argparse.ArgumentParser) -> None:
                    help="plugin file or folder (repeatable)")
     s.add_argument("--no-entry-points", action="store_true",
                    help="do not load plugins of installed distributions")
+    add_trust_option(s)
+
+
+def add_trust_option(s: argparse.ArgumentParser) -> None:
+    s.add_argument("--trust-robot-plugins", action="store_true",
+                   help="load a robot file's plugins even from outside its folder")
 
 
 def cmd_kinematics(args: argparse.Namespace) -> int:
     from .plugins import collect, make_plugin_manager
 
     if args.robot:
-        host = make_host(args, open_robot(args.robot))
+        host = make_host(args, robot_of(args, args.robot))
         entries = host.kinematics()
         selected = host.robot.inverse.number if host.robot.inverse else None
     else:
@@ -151,32 +180,33 @@ def round_trip_error(T_reached: np.ndarray, T_target: np.ndarray) -> tuple[float
 
 def cmd_ik(args: argparse.Namespace) -> int:
     from .frames import invT
-    from .warnings import WARN_CNFG, Warn
 
-    robot = open_robot(args.file)
+    robot = robot_of(args, args.file)
     host = make_host(args, robot)
     target = parse_pose(args.pose)
     if args.tcp:
         target = target @ invT(robot.tool)
     if args.current:
-        host.move_to(joints_to_internal(robot, args.current))
+        host.move_to(joints_to_internal(robot, args.current, "--current"))
     res = host.inverse(target, number=args.kin, sub_id=args.sub_id)
-    rows = []
+    rows, misses = [], []  # a robot with < 4 axes is checked on positions only
     for k in range(res.configs):
         w = Warn(int(res.warnings[k]))
-        if w == WARN_CNFG:
-            rows.append({"config": k, "warning": w.label, "q": None, "error_mm": None,
-                         "error_deg": None})
-            continue
+        row: dict[str, Any] = {"config": k, "warning": w.label, "q": None, "error_mm": None,
+                               "error_deg": None}
+        rows.append(row)
+        if w == Warn.CNFG or not np.all(np.isfinite(res.q[k])):
+            continue  # not provided, or joints left unset (Unreach, No InvKin)
         dp, da = round_trip_error(host.forward(res.q[k]), target)
-        rows.append({"config": k, "warning": w.label,
-                     "q": [float(x) for x in joints_to_user(robot, res.q[k])],
-                     "error_mm": dp, "error_deg": da})
+        row.update(q=[float(x) for x in joints_to_user(robot, res.q[k])], error_mm=dp,
+                   error_deg=da)
+        if w in REACHED and not (dp <= TOL_MM and (robot.dofs < 4 or da * RAD <= TOL_RAD)):
+            misses.append(k)
     if args.json:
         emit_json({"robot": robot.name, "number": res.number, "sub_id": res.sub_id,
                    "name": res.name, "pose": list(map(float, args.pose)),
-                   "configurations": rows, "messages": list(res.messages)})
-        return 0
+                   "configurations": rows, "misses": misses, "messages": list(res.messages)})
+        return 1 if misses else 0
     print(f"{robot.name}: {res.number} - {res.name} (Sub_ID {res.sub_id})")
     for line in res.messages:
         print(f"  | {line}")
@@ -187,15 +217,27 @@ def cmd_ik(args: argparse.Namespace) -> int:
             print(f"  {row['config']:>3} {'-':>10}{' ' * (11 * (robot.dofs - 1))}  "
                   f"{row['warning']:<11}")
             continue
+        mark = f"  <-- {row['warning']} but misses the target" if row["config"] in misses \
+            else ""
         print(f"  {row['config']:>3} {fmt_vec(row['q'])}  {row['warning']:<11} "
-              f"{row['error_mm']:9.2e} {row['error_deg']:9.2e}")
-    return 0
+              f"{row['error_mm']:9.2e} {row['error_deg']:9.2e}{mark}")
+    if misses:
+        print(f"FAILED: {len(misses)} configuration(s) flagged reached miss the target by more "
+              f"than {TOL_MM:g} mm / {TOL_RAD:g} rad: {', '.join(map(str, misses))}")
+    return 1 if misses else 0
 
 
 def cmd_new_plugin(args: argparse.Namespace) -> int:
     from .templates import write_plugin
 
-    path = write_plugin(args.name, args.slot, Path(args.dir), force=args.force)
+    folder = Path(args.dir)
+    if folder.exists() and not folder.is_dir():
+        raise UsageError(f"--dir {args.dir}: is a file, not a folder")
+    try:
+        path = write_plugin(args.name, args.slot, folder, force=args.force)
+    except OSError as exc:
+        raise UsageError(f"--dir {args.dir}: cannot write there ({exc.strerror or exc})"
+                         ) from None
     print(f"wrote {path}")
     print(f"try it:  er-dvlp ik kr125_universal --pose 1620 0 1910 0 90 0 --kin {args.slot} "
           f"--plugins {path}")
@@ -219,18 +261,21 @@ def cmd_tutorial(args: argparse.Namespace) -> int:
     if args.action == "diff":
         sys.stdout.write(tut.diff_stage(args.name, args.stage))
         return 0
-    run = tut.run_stage(args.name, args.stage, robot=args.robot)
+    with Progress(f"tutorial {args.name} {args.stage}:", "targets") as progress:
+        run = tut.run_stage(args.name, args.stage, robot=args.robot,
+                            plugins=args.plugins or (), progress=progress)
     if args.json:
         emit_json({"series": args.name, "stage": run.stage.id, "adds": run.stage.adds,
                    "slot": run.slot, "robot": str(run.robot_path), "ok": run.ok,
-                   "messages": run.messages,
+                   "plugins": [str(p) for p in run.plugins], "messages": run.messages,
                    "targets": [{"label": t.label, "warnings": [Warn(int(w)).label
                                                                for w in t.warnings],
-                                "q": t.q.tolist(), "error_mm": t.errors_mm,
-                                "error_rad": t.errors_rad, "misses": t.misses}
+                                "q": t.q, "error_mm": t.errors_mm,
+                                "error_rad": t.errors_rad, "misses": t.misses,
+                                "messages": t.messages}
                                for t in run.targets]})
     else:
-        print(tut.format_run(run))
+        print(tut.format_run(run, messages=not args.quiet_messages))
     return 0 if run.ok else 1
 
 
@@ -238,24 +283,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     from .testing import PROPERTIES, check_kinematics, format_report
 
     names = args.property or list(PROPERTIES)
-    total = len(names)
-    done: dict[str, int] = {}
-
-    tty = sys.stderr.isatty()
-
-    def progress(name: str, i: int, n: int) -> None:
-        if args.quiet or done.get(name) == i:
-            return
-        first = name not in done
-        done[name] = i
-        k = names.index(name) if name in names else 0
-        if tty:
-            frac = (sum(done.values()) / (total * n)) if n else 1.0
-            bar = "#" * int(30 * frac)
-            sys.stderr.write(f"\r[{bar:<30}] {name:<24} {i:>5}/{n} ({k + 1}/{total})")
-        elif first:  # a log, not a redrawn bar
-            sys.stderr.write(f"checking {name} ({k + 1}/{total}, {n} examples)\n")
-        sys.stderr.flush()
+    progress = Progress("checking", "examples", names, quiet=args.quiet, delay=0.0)
 
     from .testing import Tolerance
 
@@ -267,8 +295,7 @@ def cmd_check(args: argparse.Namespace) -> int:
                               examples=args.examples, seed=args.seed, properties=names,
                               entry_points=False if args.no_entry_points else None,
                               progress=progress, tol=tol)
-    if not args.quiet and tty:
-        sys.stderr.write("\n")
+    progress.close()
     plug = " ".join(f"--plugins {p}" for p in args.plugins or ())
     command = (f"er-dvlp check {robot} --kin {report.number}" + (f" {plug}" if plug else "")
                + f" --examples {args.examples} --seed {args.seed}"
@@ -291,76 +318,29 @@ def cmd_check(args: argparse.Namespace) -> int:
     return 0 if report.passed else 1
 
 
-def _out(path: str) -> Path:
-    out = Path(path)
-    if out.suffix.lower() != ".png":
-        raise UsageError(f"-o {path}: pictures are PNG files (name ending in .png)")
-    if not out.parent.exists():
-        raise UsageError(f"-o {path}: folder {out.parent} does not exist")
-    return out
-
-
-def cmd_show(args: argparse.Namespace) -> int:
-    from .plot import save_pose
-
-    robot = open_robot(args.file)
-    host = make_host(args, robot)
-    q = joints_to_internal(robot, args.q)
-    path = save_pose(host, q, _out(args.o), view=(args.elev, args.azim))
-    print(f"wrote {path}")
-    return 0
-
-
-def cmd_configs(args: argparse.Namespace) -> int:
-    from .plot import save_configs
-
-    robot = open_robot(args.file)
-    host = make_host(args, robot)
-    path = save_configs(host, parse_pose(args.pose), _out(args.o), number=args.kin,
-                        view=(args.elev, args.azim))
-    print(f"wrote {path}")
-    return 0
-
-
-def cmd_trace(args: argparse.Namespace) -> int:
-    from .plot import save_trace
-
-    robot = open_robot(args.file)
-    host = make_host(args, robot)
-    host.move_to(joints_to_internal(robot, args.q))
-    tr = host.jog_tcp(*args.jog, frame=args.frame, steps=args.steps, passes=args.passes,
-                      number=args.kin)
-    path = save_trace(host, tr, _out(args.o))
-    print(f"configuration {tr.config}: straightness {tr.straightness:.3e} mm, "
-          f"drift {tr.drift:.3e} mm" + (f", {len(tr.failed)} steps not reached"
-                                         if tr.failed else ""))
-    print(f"wrote {path}")
-    return 0
-
-
-def add_view_options(s: argparse.ArgumentParser) -> None:
-    s.add_argument("-o", required=True, metavar="FILE.png", help="picture to write")
-    s.add_argument("--elev", type=float, default=25.0, help="view elevation, deg")
-    s.add_argument("--azim", type=float, default=-60.0, help="view azimuth, deg")
-
-
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    from . import _cli_pictures
+
+    p = OneLineParser(
         prog="er-dvlp",
         description="Write, run and test robot inverse-kinematics plugins, EASY-ROB style. "
                     "Lengths in mm, angles in degrees; a pose is X Y Z A B C with "
                     "R = Rz(A) Ry(B) Rx(C).",
-        epilog="Every FILE also takes the name of a shipped robot (er-dvlp robots).")
+        epilog="Every FILE also takes the name of a shipped robot (er-dvlp robots). "
+               "Exit codes: 0 ok, 1 a defect found (a miss, a failed check), 2 bad input, "
+               "130 interrupted.")
     sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    num = finite_float
 
     s = sub.add_parser("robots", help="list the shipped robot files")
     s.add_argument("--dir", help="list this folder instead")
+    add_trust_option(s)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_robots)
 
     s = sub.add_parser("fk", help="forward kinematics: joints (deg/mm) -> pose")
     s.add_argument("file", help="robot file, or the name of a shipped robot (kr125_dh)")
-    s.add_argument("--q", type=float, nargs="+", required=True, metavar="Q",
+    s.add_argument("--q", type=num, nargs="+", required=True, metavar="Q",
                    help="joint values, deg for rotary and mm for linear axes")
     s.add_argument("--tcp", action="store_true", help="apply the tool frame")
     add_plugin_options(s)
@@ -375,48 +355,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("ik", help="inverse kinematics: pose -> every configuration")
     s.add_argument("file", help="robot file, or the name of a shipped robot")
-    s.add_argument("--pose", type=float, nargs=6, required=True,
+    s.add_argument("--pose", type=num, nargs=6, required=True,
                    metavar=("X", "Y", "Z", "A", "B", "C"),
                    help="target base -> TIP: mm and deg, R = Rz(A) Ry(B) Rx(C)")
     s.add_argument("--tcp", action="store_true", help="the pose is the TCP, not the TIP")
     s.add_argument("--kin", type=int, help="Inverse Kinematic No. (default: robot file)")
     s.add_argument("--sub-id", type=int, help="Sub_ID (default: robot file)")
-    s.add_argument("--current", type=float, nargs="+", metavar="Q",
+    s.add_argument("--current", type=num, nargs="+", metavar="Q",
                    help="current joints (deg/mm), where the numerical solver starts")
     add_plugin_options(s)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_ik)
 
-    s = sub.add_parser("show", help="picture of the robot at a joint vector")
-    s.add_argument("file", help="robot file, or the name of a shipped robot")
-    s.add_argument("--q", type=float, nargs="+", required=True, metavar="Q",
-                   help="joint values, deg / mm")
-    add_view_options(s)
-    add_plugin_options(s)
-    s.set_defaults(func=cmd_show)
-
-    s = sub.add_parser("configs", help="picture of every configuration of a target")
-    s.add_argument("file", help="robot file, or the name of a shipped robot")
-    s.add_argument("--pose", type=float, nargs=6, required=True,
-                   metavar=("X", "Y", "Z", "A", "B", "C"), help="target base -> TIP, mm/deg")
-    s.add_argument("--kin", type=int, help="Inverse Kinematic No. (default: robot file)")
-    add_view_options(s)
-    add_plugin_options(s)
-    s.set_defaults(func=cmd_configs)
-
-    s = sub.add_parser("trace", help="jog the TCP along a line and picture its trace")
-    s.add_argument("file", help="robot file, or the name of a shipped robot")
-    s.add_argument("--q", type=float, nargs="+", required=True, metavar="Q",
-                   help="start joints, deg / mm")
-    s.add_argument("--jog", type=float, nargs=3, required=True, metavar=("DX", "DY", "DZ"),
-                   help="the move, mm")
-    s.add_argument("--frame", choices=("world", "tool"), default="world")
-    s.add_argument("--steps", type=int, default=20)
-    s.add_argument("--passes", type=int, default=2, help="back-and-forth passes")
-    s.add_argument("--kin", type=int, help="Inverse Kinematic No. (default: robot file)")
-    add_view_options(s)
-    add_plugin_options(s)
-    s.set_defaults(func=cmd_trace)
+    _cli_pictures.add_commands(sub)
 
     s = sub.add_parser("check", help="property-based conformance run of a kinematics")
     s.add_argument("file", help="robot file, or the name of a shipped robot")
@@ -438,6 +389,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("name", nargs="?", help="kuka-universal, kuka-dh, scara-universal, scara-dh")
     s.add_argument("stage", nargs="?", help="00, 01, ...")
     s.add_argument("--robot", help="another robot file for the stage (e.g. the _TAG variant)")
+    s.add_argument("--plugins", action="append", metavar="PATH",
+                   help="run your own version of the stage: a plugin file (or folder) that "
+                        "registers the stage's slot (repeatable)")
+    s.add_argument("--quiet-messages", action="store_true",
+                   help="leave out the message window under each target")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_tutorial)
 
@@ -454,15 +410,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    try:
-        return int(args.func(args))
-    except (ErDvlpError, FrameError) as exc:
-        print(f"er-dvlp: error: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:
-        return 0
+    """Run one command; returns the exit code (0 ok, 1 a defect found, 2 bad input,
+    130 interrupted). Never raises, never prints a traceback."""
+    return run_guarded(build_parser, argv)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -19,7 +19,8 @@ if TYPE_CHECKING:
     from .host import Host, TraceResult
     from .robot import Robot
 
-__all__ = ["config_labels", "draw_robot", "save_configs", "save_pose", "save_trace"]
+__all__ = ["config_labels", "draw_robot", "save_configs", "save_pose", "save_trace",
+           "trace_deviation"]
 
 Array = NDArray[np.float64]
 WARN_COLORS = {Warn.OK: "#2e7d32", Warn.SINGULAR: "#f9a825", Warn.SWE_EXCEED: "#ef6c00",
@@ -124,9 +125,19 @@ def save_pose(host_or_robot: Host | Robot, q: ArrayLike, path: str | Path, *,
     _limits(ax, pts)
     ax.view_init(*view)
     ax.set_title(title or robot.name, fontsize=10)
+    return _save(plt, fig, path)
+
+
+def _save(plt: Any, fig: Any, path: str | Path) -> Path:
+    """Write the figure as PNG and close it; a path that cannot be written is an
+    :class:`ErDvlpError` naming it."""
     out = Path(path)
-    fig.savefig(out)
-    plt.close(fig)
+    try:
+        fig.savefig(out)
+    except OSError as exc:
+        raise ErDvlpError(f"{out}: cannot write the picture ({exc.strerror or exc})") from None
+    finally:
+        plt.close(fig)
     return out
 
 
@@ -168,32 +179,73 @@ def save_configs(host: Host, bTt: ArrayLike, path: str | Path, number: int | Non
     return out
 
 
+def trace_deviation(trace: TraceResult, commanded: ArrayLike | None = None) -> Array:
+    """``(M,)`` distance [mm] of the TCP point reached at each step of a jog from the
+    step's commanded point (``trace.targets`` unless given), NaN for a step not reached."""
+    C = _commanded(trace, commanded)
+    return np.linalg.norm(_step_points(trace, len(C)) - C, axis=1)
+
+
+def _commanded(trace: TraceResult, commanded: ArrayLike | None) -> Array:
+    C = commanded if commanded is not None else getattr(trace, "targets", None)
+    if C is None:
+        raise ErDvlpError("the commanded points of the jog are needed: pass commanded=, the "
+                          "(M, 3) TCP point of every step [mm]")
+    return np.asarray(C, dtype=np.float64).reshape(-1, 3)
+
+
+def _step_points(trace: TraceResult, m: int) -> Array:
+    """``(m, 3)`` the TCP point reached at each of the ``m`` steps, NaN where not reached
+    (``trace.points`` is the start followed by the reached steps only, or by every step)."""
+    P = np.asarray(trace.points, dtype=np.float64)[1:]
+    failed = sorted(set(trace.failed))
+    out = np.full((m, 3), np.nan)
+    if len(P) == m:
+        out[:] = P
+        out[failed] = np.nan
+    else:
+        ok = [i for i in range(m) if i not in set(failed)]
+        out[ok] = P[:len(ok)]
+    return out
+
+
 def save_trace(host: Host, trace: TraceResult, path: str | Path, *,
-               title: str | None = None, dpi: int = 100) -> Path:
-    """The TCP trace of a jog in 3-D, with the robot at its last pose, and the deviation
-    from the commanded line along the path."""
+               commanded: ArrayLike | None = None, title: str | None = None, dpi: int = 100
+               ) -> Path:
+    """The TCP trace of a jog in 3-D, with the robot at its last pose, the commanded line
+    dashed and a red cross at each commanded point not reached; beside it, the distance
+    of each step's TCP from its commanded point (``commanded``: ``(M, 3)`` points [mm],
+    default ``trace.targets``)."""
     plt = _mpl()
+    C = _commanded(trace, commanded)
+    dev = trace_deviation(trace, C)
+    missed = ~np.isfinite(dev)
     fig = plt.figure(figsize=(10, 4.8), dpi=dpi)
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     draw_robot(ax, host, trace.q[-1], frames=False, alpha=0.35)
     P = trace.points
-    ax.plot(P[:, 0], P[:, 1], P[:, 2], color="#e91e63", lw=2)
-    _limits(ax, np.vstack([_extent(host.robot, trace.q[-1:]), P]))
+    line = np.vstack([P[:1], C])
+    ax.plot(line[:, 0], line[:, 1], line[:, 2], "--", color="#455a64", lw=1,
+            label="commanded")
+    ax.plot(P[:, 0], P[:, 1], P[:, 2], color="#e91e63", lw=2, label="reached")
+    if missed.any():
+        ax.scatter(C[missed, 0], C[missed, 1], C[missed, 2], color="#d50000", marker="x", s=40,
+                   label=f"not reached ({int(missed.sum())})")
+    ax.legend(fontsize=8, loc="upper left")
+    _limits(ax, np.vstack([_extent(host.robot, trace.q[-1:]), P, C]))
     ax.set_title(title or f"TCP trace, configuration {trace.config}", fontsize=10)
     ax2 = fig.add_subplot(1, 2, 2)
-    d = P[-1] - P[0] if np.linalg.norm(P[-1] - P[0]) > 1e-9 else P[np.argmax(
-        np.linalg.norm(P - P[0], axis=1))] - P[0]
-    u = d / (np.linalg.norm(d) or 1.0)
-    rel = P - P[0]
-    dev = np.linalg.norm(rel - (rel @ u)[:, None] * u, axis=1)
-    ax2.plot(np.arange(len(P)), dev, "-o", ms=3, color="#e91e63")
+    steps = np.arange(1, len(C) + 1)
+    ax2.plot(steps, dev, "-o", ms=3, color="#e91e63")
+    if missed.any():
+        ax2.plot(steps[missed], np.zeros(int(missed.sum())), "x", color="#d50000", ms=7,
+                 label="not reached")
+        ax2.legend(fontsize=8)
     ax2.set_xlabel("step")
-    ax2.set_ylabel("distance from the line [mm]")
-    ax2.set_title(f"straightness {trace.straightness:.2e} mm, drift {trace.drift:.2e} mm",
-                  fontsize=10)
+    ax2.set_ylabel("distance from the commanded point [mm]")
+    worst = float(np.nanmax(dev)) if (~missed).any() else float("nan")
+    ax2.set_title(f"largest {worst:.2e} mm" + (f", {int(missed.sum())} steps not reached"
+                                              if missed.any() else ""), fontsize=10)
     ax2.grid(True, alpha=0.3)
     fig.tight_layout()
-    out = Path(path)
-    fig.savefig(out)
-    plt.close(fig)
-    return out
+    return _save(plt, fig, path)

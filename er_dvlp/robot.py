@@ -405,20 +405,52 @@ def _post_frame(j: Joint) -> Array:
 # --- loader ---------------------------------------------------------------------------
 
 
-def load_robot(path: str | Path) -> Robot:
-    """Read a robot file (TOML). Raises :class:`RobotFileError` naming file and field."""
+def load_robot(path: str | Path, *, allow_outside_plugins: bool = False) -> Robot:
+    """Read a robot file (TOML, UTF-8). Raises :class:`RobotFileError` naming file and field.
+
+    The file's ``plugins`` entries must lie inside the file's own folder (relative paths
+    such as ``"my_kin.py"`` or ``"plugins/"``); an absolute path or one that leaves the
+    folder (``"../x.py"``) is refused, since loading a robot file would run that code.
+    ``allow_outside_plugins=True`` accepts them, for a robot file you trust (on the command
+    line: ``--trust-robot-plugins``).
+    """
+    if not isinstance(path, str) and not hasattr(path, "__fspath__"):
+        raise RobotFileError(repr(path), None, "a robot file is given by its path (a str or "
+                             f"pathlib.Path), got {type(path).__name__}")
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        raw = p.read_bytes()
     except FileNotFoundError:
         raise RobotFileError(p, None, "no such file") from None
     except OSError as exc:
         raise RobotFileError(p, None, f"cannot read: {exc.strerror or exc}") from None
+    text = _decode(p, raw)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise RobotFileError(p, None, f"not valid TOML: {exc}") from None
-    return _parse(data, p)
+    return _parse(data, p, allow_outside_plugins=allow_outside_plugins)
+
+
+def _decode(p: Path, raw: bytes) -> str:
+    """The text of a robot file: UTF-8 (a leading UTF-8 byte-order mark is dropped)."""
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise RobotFileError(p, None, "is UTF-16 encoded; robot files are UTF-8 text "
+                             "(save it again as UTF-8)")
+    nul = raw.find(b"\x00")
+    if nul >= 0:
+        line = raw.count(b"\n", 0, nul) + 1
+        raise RobotFileError(p, None, f"is not a text file (a NUL byte at line {line}, byte "
+                             f"offset {nul}); robot files are UTF-8 TOML text")
+    try:
+        return raw.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise RobotFileError(p, None, f"is not UTF-8: byte 0x{raw[exc.start]:02X} at line "
+                             f"{line}, column {col} (byte offset {exc.start}); save the "
+                             "file as UTF-8 (a Latin-1 umlaut in a comment is enough)"
+                             ) from None
 
 
 class _Reader:
@@ -510,7 +542,22 @@ def _frame_table(r: _Reader | None) -> Array:
     return xyzabc_to_frame(np.array([*xyz, *(np.array(abc) * RAD)]))
 
 
-def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
+def _plugins_inside(top: _Reader, root: Path, raw: Sequence[str], paths: Sequence[Path]
+                    ) -> None:
+    """Refuse a robot file's plugin entry that is absolute or leaves the file's folder."""
+    inside = root.resolve()
+    for i, (x, full) in enumerate(zip(raw, paths, strict=True)):
+        absolute = Path(x).is_absolute()
+        if absolute or not full.is_relative_to(inside):
+            why = "is an absolute path" if absolute else f"leaves the robot file's folder {inside}"
+            raise top.err(f"plugins[{i}]", f"{x!r} {why}: a robot file names its plugins by "
+                          "paths inside its own folder, since loading it runs their code. If "
+                          "you trust this file, pass allow_outside_plugins=True to load_robot "
+                          "(command line: --trust-robot-plugins)")
+
+
+def _parse(data: Mapping[str, Any], path: Path | None, *,
+           allow_outside_plugins: bool = False) -> Robot:
     where: Path | str = path if path is not None else "<robot>"
     top = _Reader(where, "", data)
     top.only(TOP_KEYS)
@@ -546,6 +593,8 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
             raise top.err("plugins", f"must be a list of file paths (strings), got {raw!r}")
         root = path.parent if path is not None else Path.cwd()
         plugins = [(root / x).resolve() for x in raw]
+        if path is not None and not allow_outside_plugins:
+            _plugins_inside(top, root, raw, plugins)
 
     raw_joints = data.get("joints")
     if raw_joints is None:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -23,7 +24,8 @@ from .host import Host
 from .robot import load_robot
 from .warnings import WARN_CNFG, WARN_NO_INVKIN, WARN_OK, Warn
 
-__all__ = ["SERIES", "TUTORIAL", "Stage", "StageRun", "diff_stage", "run_stage", "stages"]
+__all__ = ["SERIES", "SLOTS", "TUTORIAL", "Stage", "StageRun", "TargetRun", "diff_stage",
+           "format_run", "run_stage", "stages"]
 
 TUTORIAL = Path(__file__).resolve().parents[1] / "tutorial"
 SERIES = {
@@ -32,6 +34,8 @@ SERIES = {
     "scara-universal": "Bosch turbo SCARA SR6, universal parameters (inv_kin_user_11, slot 12)",
     "scara-dh": "Bosch turbo SCARA SR6, DH parameters (inv_kin_user_12, slot 13)",
 }
+#: The slot every stage of a series registers (its ``SLOT``).
+SLOTS = {"kuka-universal": 10, "kuka-dh": 11, "scara-universal": 12, "scara-dh": 13}
 #: Tolerances of the round-trip check of every configuration marked OK.
 TOL_MM = 1e-6
 TOL_RAD = 1e-6
@@ -93,6 +97,7 @@ class TargetRun:
     errors_mm: list[float | None]
     errors_rad: list[float | None]
     misses: list[int]
+    messages: list[str] = field(default_factory=list)  # the message window of this target
 
 
 @dataclass
@@ -104,7 +109,12 @@ class StageRun:
     position_only: bool
     solved_nothing: bool
     targets: list[TargetRun] = field(default_factory=list)
-    messages: list[str] = field(default_factory=list)
+    plugins: tuple[Path, ...] = ()  # the user's own version of the stage, if given
+
+    @property
+    def messages(self) -> list[str]:
+        """Every target's message window, each line prefixed with ``[target label]``."""
+        return [f"[{t.label}] {m}" for t in self.targets for m in t.messages]
 
     @property
     def ok(self) -> bool:
@@ -149,21 +159,33 @@ def _samples(host: Host, slot: int) -> list[tuple[str, NDArray[np.float64]]]:
     return out
 
 
-def run_stage(series: str, stage_id: str, robot: str | Path | None = None) -> StageRun:
-    """Load the stage into its slot with its robot and solve the sample targets."""
+def run_stage(series: str, stage_id: str, robot: str | Path | None = None, *,
+              plugins: Sequence[str | Path] = (),
+              progress: Callable[[str, int, int], None] | None = None) -> StageRun:
+    """Load the stage into its slot with its robot and solve the sample targets.
+
+    ``plugins``: the user's own version of the stage (files or folders that register the
+    stage's slot, :data:`SLOTS`), run instead of the shipped stage file with the same
+    robot and samples. ``progress(phase, done, total)`` is called after each target.
+    """
     st = stage(series, stage_id)
     rpath = Path(robot) if robot else st.robot
     if robot and not rpath.exists() and (st.path.parent / rpath).exists():
         rpath = st.path.parent / rpath
     rob = load_robot(rpath)
-    host = Host(rob, plugins=[st.path], entry_points=False, env=False)
-    user = [e for e in host.kinematics() if not e.builtin]
-    slot = user[0].slot
+    own = tuple(Path(p) for p in plugins)
+    host = Host(rob, plugins=list(own or [st.path]), entry_points=False, env=False)
+    slot = SLOTS[series]
+    user = sorted(e.slot for e in host.kinematics() if not e.builtin)
+    if slot not in user:
+        what = ", ".join(map(str, own)) if own else str(st.path)
+        raise TutorialError(f"{what} registers slot(s) {user or 'none'}, but {series} stage "
+                            f"{st.id} runs on slot {slot}: register(slot={slot}, ...)")
     position_only = rob.dofs < 4
-    run = StageRun(st, rpath, rob.name, slot, position_only, False)
-    for label, T in _samples(host, slot):
+    run = StageRun(st, rpath, rob.name, slot, position_only, False, plugins=own)
+    samples = _samples(host, slot)
+    for i, (label, T) in enumerate(samples):
         res = host.inverse(T, number=slot)
-        run.messages += [f"[{label}] {m}" for m in res.messages]
         errs_mm: list[float | None] = []
         errs_rad: list[float | None] = []
         misses = []
@@ -181,27 +203,34 @@ def run_stage(series: str, stage_id: str, robot: str | Path | None = None) -> St
             if w == WARN_OK and (dp > TOL_MM or (not position_only and da > TOL_RAD)):
                 misses.append(k)
         run.solved_nothing = bool(np.all(res.warnings == WARN_NO_INVKIN))
-        run.targets.append(TargetRun(label, T, res.q, res.warnings, errs_mm, errs_rad, misses))
+        run.targets.append(TargetRun(label, T, res.q, res.warnings, errs_mm, errs_rad, misses,
+                                     list(res.messages)))
+        if progress is not None:
+            progress("sample targets", i + 1, len(samples))
     return run
 
 
-def format_run(run: StageRun) -> str:
-    """The message window and a table per target, joints in deg (mm for linear axes)."""
+def format_run(run: StageRun, messages: bool = True) -> str:
+    """A table per target, joints in deg (mm for linear axes), each with the message
+    window of its call under it (``messages=False`` leaves the windows out)."""
     from ._format import fmt_vec, joints_to_user, pose_to_user
 
     st = run.stage
+    plugin = ", ".join(p.name for p in run.plugins) + " (your version)" if run.plugins \
+        else st.path.name
     lines = [f"{st.series} stage {st.id}: {st.adds}",
-             f"  plugin {st.path.name} on slot {run.slot}, robot {run.robot_path.name} "
+             f"  plugin {plugin} on slot {run.slot}, robot {run.robot_path.name} "
              f"({run.robot_name})"]
     if run.position_only:
         lines.append("  3 axes: the check compares positions only")
-    lines.append("message window:")
-    lines += [f"  | {m}" for m in run.messages] or ["  | (empty)"]
     rob = load_robot(run.robot_path)
     for t in run.targets:
         pose = pose_to_user(t.target)
         lines.append(f"target: {t.label}")
         lines.append(f"  X Y Z A B C = {fmt_vec(pose, 9, 2)}")
+        if messages:
+            lines.append("  message window:")
+            lines += [f"    | {m}" for m in t.messages] or ["    | (empty)"]
         for k in range(len(t.warnings)):
             w = Warn(int(t.warnings[k]))
             e_mm, e_rad = t.errors_mm[k], t.errors_rad[k]
