@@ -232,7 +232,9 @@ def save_trace(host: Host, trace: TraceResult, path: str | Path, *,
         ax.scatter(C[missed, 0], C[missed, 1], C[missed, 2], color="#d50000", marker="x", s=40,
                    label=f"not reached ({int(missed.sum())})")
     ax.legend(fontsize=8, loc="upper left")
-    _limits(ax, np.vstack([_extent(host.robot, trace.q[-1:]), P, C]))
+    robot, F = _frames(host, trace.q[-1])
+    body = F[:, :3, 3] if robot.kinematics == "plugin" else _extent(robot, trace.q[-1:])
+    _limits(ax, np.vstack([body, P, C]))
     ax.set_title(title or f"TCP trace, configuration {trace.config}", fontsize=10)
     ax2 = fig.add_subplot(1, 2, 2)
     steps = np.arange(1, len(C) + 1)
