@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from conftest import ROBOTS
@@ -217,3 +219,65 @@ def test_tutorial_diff_shows_what_the_stage_adds(capsys):
 def test_tutorial_bad_input(capsys, args, says):
     assert main(args) == 2
     assert says in capsys.readouterr().err
+
+
+# --- your own version of a stage, and the message window under its target -----------
+
+
+def _stage_file(series: str, sid: str):
+    return tut.stage(series, sid).path
+
+
+def test_tutorial_run_of_your_own_version_of_a_stage(tmp_path, capsys):
+    mine = tmp_path / "my_stage.py"
+    mine.write_text(_stage_file("kuka-dh", "08").read_text())
+    assert main(["tutorial", "run", "kuka-dh", "08", "--plugins", str(mine)]) == 0
+    out = capsys.readouterr().out
+    assert "plugin my_stage.py (your version) on slot 11" in out
+    assert main(["tutorial", "run", "kuka-dh", "08"]) == 0
+    shipped = capsys.readouterr().out
+    # the same samples and the same answers: only the plugin line differs
+    assert out.splitlines()[2:] == shipped.splitlines()[2:]
+    assert "plugin stage_08.py on slot 11" in shipped
+
+
+def test_your_version_that_misses_is_found_with_the_stage_samples(tmp_path, capsys):
+    mine = tmp_path / "my_stage.py"  # stage 07 knows no joint offsets; stage 08's robot has
+    mine.write_text(_stage_file("kuka-dh", "07").read_text())
+    assert main(["tutorial", "run", "kuka-dh", "08", "--plugins", str(mine)]) == 1
+    out = capsys.readouterr().out
+    assert "<-- OK but misses the target" in out
+    assert "result: a configuration marked OK misses its target" in out
+
+
+def test_your_version_on_another_slot_is_a_clear_error(tmp_path, capsys):
+    mine = tmp_path / "my_stage.py"
+    mine.write_text(_stage_file("kuka-dh", "08").read_text().replace("SLOT = 11", "SLOT = 5"))
+    assert main(["tutorial", "run", "kuka-dh", "08", "--plugins", str(mine)]) == 2
+    err = capsys.readouterr().err
+    assert "registers slot(s) [5]" in err and "runs on slot 11" in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_the_message_window_is_printed_under_the_target_it_belongs_to():
+    run = tut.run_stage("kuka-dh", "08")
+    assert sum(len(t.messages) for t in run.targets) > len(run.targets)
+    assert len({tuple(t.messages) for t in run.targets}) > 1  # each target has its own
+    lines = tut.format_run(run).splitlines()
+    starts = [i for i, x in enumerate(lines) if x.startswith("target: ")]
+    assert len(starts) == len(run.targets)
+    assert not any("message window" in x for x in lines[:starts[0]])  # no block up front
+    for t, a, b in zip(run.targets, starts, [*starts[1:], len(lines)], strict=True):
+        block = lines[a:b]
+        assert block[0] == f"target: {t.label}" and block[2] == "  message window:"
+        assert [x[6:] for x in block if x.startswith("    | ")] == t.messages
+    assert run.messages == [f"[{t.label}] {m}" for t in run.targets for m in t.messages]
+
+
+def test_quiet_messages_hides_the_message_window(capsys):
+    assert main(["tutorial", "run", "kuka-dh", "08", "--quiet-messages"]) == 0
+    out = capsys.readouterr().out
+    assert "message window" not in out and "    | " not in out and "cfg 7:" in out
+    assert main(["tutorial", "run", "kuka-dh", "08", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["targets"][0]["messages"][0].startswith("config 0: rr = ")
