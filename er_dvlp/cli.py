@@ -291,13 +291,16 @@ def cmd_check(args: argparse.Namespace) -> int:
         raise UsageError("--tol-mm and --tol-deg must be > 0")
     tol = Tolerance(mm=args.tol_mm, rad=args.tol_deg * RAD)
     robot = resolve_robot(args.file)
-    report = check_kinematics(robot, args.kin, plugins=args.plugins or (),
+    trust = args.trust_robot_plugins  # the robot file's plugins may lie outside its folder
+    report = check_kinematics(load_robot(robot, allow_outside_plugins=True) if trust else robot,
+                              args.kin, plugins=args.plugins or (),
                               examples=args.examples, seed=args.seed, properties=names,
                               entry_points=False if args.no_entry_points else None,
                               progress=progress, tol=tol)
     progress.close()
     plug = " ".join(f"--plugins {p}" for p in args.plugins or ())
     command = (f"er-dvlp check {robot} --kin {report.number}" + (f" {plug}" if plug else "")
+               + (" --trust-robot-plugins" if trust else "")
                + f" --examples {args.examples} --seed {args.seed}"
                + ("" if args.tol_mm == 1e-6 else f" --tol-mm {args.tol_mm:g}")
                + ("" if args.tol_deg == 1e-6 * DEG else f" --tol-deg {args.tol_deg:g}"))

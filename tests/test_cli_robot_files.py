@@ -138,3 +138,17 @@ def test_a_symlink_that_leaves_the_folder_is_refused(tmp_path):
     (tmp_path / "robot" / "kin.py").symlink_to(tmp_path / "elsewhere.py")
     with pytest.raises(er.RobotFileError, match="leaves the robot file's folder"):
         er.load_robot(_pallet(tmp_path / "robot", "kin.py"))
+
+
+def test_check_trusts_robot_plugins_only_when_told(tmp_path, capsys):
+    (tmp_path / "elsewhere.py").write_text(PLUGIN)
+    robot = _pallet(tmp_path / "robot", "../elsewhere.py")
+    argv = ["check", str(robot), "--examples", "5", "--property", "ok-reaches-target",
+            "--no-entry-points", "--quiet"]
+    assert main(argv) == 2
+    assert "--trust-robot-plugins" in _err(capsys)
+    assert main([*argv, "--trust-robot-plugins"]) == 0
+    assert "1 passed, 0 failed" in capsys.readouterr().out
+    assert main([*argv, "--trust-robot-plugins", "--json"]) == 0
+    command = json.loads(capsys.readouterr().out)["command"]
+    assert "--trust-robot-plugins --examples 5" in command  # the reproduce line keeps it
