@@ -202,3 +202,15 @@ def test_json_interrupt(monkeypatch, capsys):
     assert main(["fk", "kr125_dh", "--q", "0", "--json"]) == 130
     assert json.loads(capsys.readouterr().out) == {"error": "interrupted",
                                                    "kind": "KeyboardInterrupt"}
+
+
+def test_a_python_warning_is_one_line(monkeypatch, capsys):
+    def cmd(args):
+        warnings.warn("axis 2 is 4583 deg beyond its range: degrees passed as radians?",
+                      UserWarning, stacklevel=1)
+        return 0
+
+    monkeypatch.setattr(cli, "cmd_robots", cmd)
+    assert main(["robots"]) == 0
+    assert capsys.readouterr().err == (
+        "er-dvlp: warning: axis 2 is 4583 deg beyond its range: degrees passed as radians?\n")
