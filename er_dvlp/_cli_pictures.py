@@ -53,7 +53,7 @@ def cmd_configs(args: argparse.Namespace) -> int:
 
 
 def cmd_trace(args: argparse.Namespace) -> int:
-    from .plot import save_trace, trace_deviation
+    from .plot import save_trace, trace_steps
 
     robot = robot_of(args, args.file)
     host = make_host(args, robot)
@@ -65,29 +65,39 @@ def cmd_trace(args: argparse.Namespace) -> int:
     start = host.forward_tcp(q0)
     tr = host.jog_tcp(*args.jog, frame=args.frame, steps=args.steps, passes=args.passes,
                       number=args.kin)
-    commanded = getattr(tr, "targets", None)
-    if commanded is None:  # a host without TraceResult.targets: the same line, rebuilt here
-        commanded = _commanded_points(start, args)
-    dev = trace_deviation(tr, commanded)
-    reached = dev[np.isfinite(dev)]
-    worst = float(reached.max()) if len(reached) else float("nan")
-    failed = len(dev) - len(reached)
-    passed = failed == 0 and worst <= args.tol_mm and bool(getattr(tr, "passed", True))
+    # the commanded points come with the trace (TraceResult.targets); a host without them:
+    # the same line rebuilt here
+    commanded = None if hasattr(tr, "targets") else _commanded_points(start, args)
+    C, P = trace_steps(tr, commanded)
+    ok = np.isfinite(P[:, 0])
+    dev = np.linalg.norm(P[ok] - C[ok], axis=1)
+    worst = float(dev.max()) if len(dev) else float("nan")
+    failed = len(C) - len(dev)
+    passed = failed == 0 and worst <= args.tol_mm
     path = save_trace(host, tr, out, commanded=commanded)
-    head = f"configuration {tr.config}: {len(reached)} of {len(dev)} steps reached"
-    figures = (f"largest distance from the commanded point {worst:.3e} mm (straightness), "
-               f"at the last step reached {reached[-1] if len(reached) else worst:.3e} mm "
-               "(drift)")
+    head = f"configuration {tr.config}: {len(dev)} of {len(C)} steps reached"
+    figures = (f"deviation {worst:.3e} mm (largest distance from a commanded point), "
+               f"straightness {_straightness(start[:3, 3], C, P[ok]):.3e} mm, drift "
+               f"{dev[-1] if len(dev) else worst:.3e} mm (at the last step reached)")
     if passed:
         print(f"passed: {head}, {figures}")
     else:
         why = [f"{failed} steps not reached"] if failed else []
-        if len(reached) and worst > args.tol_mm:
+        if len(dev) and worst > args.tol_mm:
             why.append(f"off the commanded line by up to {worst:.3e} mm > {args.tol_mm:g} mm")
-        print(f"FAILED: {', '.join(why) or 'the host says the trace did not pass'}; {head}, "
-              f"{figures}")
+        print(f"FAILED: {', '.join(why)}; {head}, {figures}")
     print(f"wrote {path}")
     return 0 if passed else 1
+
+
+def _straightness(start: np.ndarray, C: np.ndarray, P: np.ndarray) -> float:
+    """Largest distance [mm] of the reached points ``P`` from the commanded line, the line
+    through ``start`` and the commanded point farthest from it."""
+    far = C[int(np.argmax(np.linalg.norm(C - start, axis=1)))] - start
+    u = far / (np.linalg.norm(far) or 1.0)
+    rel = P - start
+    return float(np.linalg.norm(rel - (rel @ u)[:, None] * u, axis=1).max()) if len(P) else \
+        float("nan")
 
 
 def _commanded_points(start_tcp: np.ndarray, args: argparse.Namespace) -> np.ndarray:

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from .robot import Robot
 
 __all__ = ["config_labels", "draw_robot", "save_configs", "save_pose", "save_trace",
-           "trace_deviation"]
+           "trace_deviation", "trace_steps"]
 
 Array = NDArray[np.float64]
 WARN_COLORS = {Warn.OK: "#2e7d32", Warn.SINGULAR: "#f9a825", Warn.SWE_EXCEED: "#ef6c00",
@@ -179,62 +179,69 @@ def save_configs(host: Host, bTt: ArrayLike, path: str | Path, number: int | Non
     return out
 
 
-def trace_deviation(trace: TraceResult, commanded: ArrayLike | None = None) -> Array:
-    """``(M,)`` distance [mm] of the TCP point reached at each step of a jog from the
-    step's commanded point (``trace.targets`` unless given), NaN for a step not reached."""
-    C = _commanded(trace, commanded)
-    return np.linalg.norm(_step_points(trace, len(C)) - C, axis=1)
-
-
-def _commanded(trace: TraceResult, commanded: ArrayLike | None) -> Array:
-    C = commanded if commanded is not None else getattr(trace, "targets", None)
-    if C is None:
-        raise ErDvlpError("the commanded points of the jog are needed: pass commanded=, the "
-                          "(M, 3) TCP point of every step [mm]")
-    return np.asarray(C, dtype=np.float64).reshape(-1, 3)
-
-
-def _step_points(trace: TraceResult, m: int) -> Array:
-    """``(m, 3)`` the TCP point reached at each of the ``m`` steps, NaN where not reached
-    (``trace.points`` is the start followed by the reached steps only, or by every step)."""
-    P = np.asarray(trace.points, dtype=np.float64)[1:]
+def trace_steps(trace: TraceResult, commanded: ArrayLike | None = None
+                ) -> tuple[Array, Array]:
+    """``(C, P)``: the commanded and the reached TCP point [mm] of each of the ``n`` steps
+    of a jog, both ``(n, 3)``, the start not counted; ``P`` is NaN where a step was not
+    reached. The commanded points are ``trace.targets`` (rows: the start, then each step),
+    or for a trace without them ``commanded``, ``(n, 3)`` one row per step."""
+    P = np.asarray(trace.points, dtype=np.float64).reshape(-1, 3)
     failed = sorted(set(trace.failed))
-    out = np.full((m, 3), np.nan)
-    if len(P) == m:
-        out[:] = P
-        out[failed] = np.nan
-    else:
-        ok = [i for i in range(m) if i not in set(failed)]
-        out[ok] = P[:len(ok)]
-    return out
+    if hasattr(trace, "targets"):  # rows are the start and every step; failed are rows
+        C = np.asarray(trace.targets if commanded is None else commanded,
+                       dtype=np.float64).reshape(-1, 3)
+        if len(C) != len(P):
+            raise ErDvlpError(f"the trace has {len(P)} rows but {len(C)} commanded points")
+        P = P.copy()
+        P[failed] = np.nan
+        return C[1:], P[1:]
+    if commanded is None:
+        raise ErDvlpError("the commanded points of the jog are needed: pass commanded=, the "
+                          "(n, 3) TCP point of every step [mm]")
+    C = np.asarray(commanded, dtype=np.float64).reshape(-1, 3)
+    out = np.full_like(C, np.nan)  # the start, then the reached steps only; failed are steps
+    ok = [i for i in range(len(C)) if i not in set(failed)]
+    out[ok] = P[1:1 + len(ok)]
+    return C, out
+
+
+def trace_deviation(trace: TraceResult, commanded: ArrayLike | None = None) -> Array:
+    """``(n,)`` distance [mm] of each step's reached TCP point from its commanded point,
+    NaN for a step not reached (see :func:`trace_steps`)."""
+    C, P = trace_steps(trace, commanded)
+    return np.linalg.norm(P - C, axis=1)
 
 
 def save_trace(host: Host, trace: TraceResult, path: str | Path, *,
                commanded: ArrayLike | None = None, title: str | None = None, dpi: int = 100
                ) -> Path:
-    """The TCP trace of a jog in 3-D, with the robot at its last pose, the commanded line
-    dashed and a red cross at each commanded point not reached; beside it, the distance
-    of each step's TCP from its commanded point (``commanded``: ``(M, 3)`` points [mm],
-    default ``trace.targets``)."""
+    """The TCP trace of a jog in 3-D, with the robot at its last reached pose, the
+    commanded line dashed and a red cross at each commanded point not reached; beside it,
+    the distance of each step's TCP from its commanded point (``commanded``: see
+    :func:`trace_steps`)."""
     plt = _mpl()
-    C = _commanded(trace, commanded)
-    dev = trace_deviation(trace, C)
+    C, P = trace_steps(trace, commanded)
+    dev = np.linalg.norm(P - C, axis=1)
     missed = ~np.isfinite(dev)
+    start = np.asarray(trace.points, dtype=np.float64)[:1]
+    Q = np.asarray(trace.q, dtype=np.float64)
+    q_last = Q[np.all(np.isfinite(Q), axis=1)][-1]
     fig = plt.figure(figsize=(10, 4.8), dpi=dpi)
     ax = fig.add_subplot(1, 2, 1, projection="3d")
-    draw_robot(ax, host, trace.q[-1], frames=False, alpha=0.35)
-    P = trace.points
-    line = np.vstack([P[:1], C])
+    draw_robot(ax, host, q_last, frames=False, alpha=0.35)
+    line = np.vstack([start, C])
     ax.plot(line[:, 0], line[:, 1], line[:, 2], "--", color="#455a64", lw=1,
             label="commanded")
-    ax.plot(P[:, 0], P[:, 1], P[:, 2], color="#e91e63", lw=2, label="reached")
+    reached = np.vstack([start, P[~missed]])
+    ax.plot(reached[:, 0], reached[:, 1], reached[:, 2], color="#e91e63", lw=2,
+            label="reached")
     if missed.any():
         ax.scatter(C[missed, 0], C[missed, 1], C[missed, 2], color="#d50000", marker="x", s=40,
                    label=f"not reached ({int(missed.sum())})")
     ax.legend(fontsize=8, loc="upper left")
-    robot, F = _frames(host, trace.q[-1])
-    body = F[:, :3, 3] if robot.kinematics == "plugin" else _extent(robot, trace.q[-1:])
-    _limits(ax, np.vstack([body, P, C]))
+    robot, F = _frames(host, q_last)
+    body = F[:, :3, 3] if robot.kinematics == "plugin" else _extent(robot, q_last[None])
+    _limits(ax, np.vstack([body, reached, C]))
     ax.set_title(title or f"TCP trace, configuration {trace.config}", fontsize=10)
     ax2 = fig.add_subplot(1, 2, 2)
     steps = np.arange(1, len(C) + 1)
