@@ -32,7 +32,7 @@ from ._format import (
     pose_to_user,
     resolve_robot,
 )
-from .errors import RobotFileError
+from .errors import ErDvlpError
 from .frames import DEG, RAD
 from .robot import Robot, load_robot
 from .warnings import Warn
@@ -60,7 +60,7 @@ def cmd_robots(args: argparse.Namespace) -> int:
     for path in sorted(folder.glob("*.toml")):
         try:
             r = load_robot(path, allow_outside_plugins=args.trust_robot_plugins)
-        except RobotFileError as exc:
+        except ErDvlpError as exc:  # one bad file is a row of the list, not the end of it
             rows.append({"file": path.name, "error": str(exc)})
             continue
         inv = r.inverse

@@ -170,8 +170,11 @@ def run_stage(series: str, stage_id: str, robot: str | Path | None = None, *,
     """
     st = stage(series, stage_id)
     rpath = Path(robot) if robot else st.robot
-    if robot and not rpath.exists() and (st.path.parent / rpath).exists():
-        rpath = st.path.parent / rpath
+    if robot and not rpath.exists():  # a file of the stage's folder, or a shipped robot
+        from ._format import resolve_robot
+
+        near = st.path.parent / rpath
+        rpath = near if near.exists() else resolve_robot(str(robot))
     rob = load_robot(rpath)
     own = tuple(Path(p) for p in plugins)
     host = Host(rob, plugins=list(own or [st.path]), entry_points=False, env=False)

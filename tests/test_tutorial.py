@@ -281,3 +281,11 @@ def test_quiet_messages_hides_the_message_window(capsys):
     assert main(["tutorial", "run", "kuka-dh", "08", "--json"]) == 0
     res = json.loads(capsys.readouterr().out)
     assert res["targets"][0]["messages"][0].startswith("config 0: rr = ")
+
+
+def test_tutorial_run_robot_takes_a_shipped_name_too(capsys):
+    assert main(["tutorial", "run", "kuka-dh", "08", "--robot", "kr125_dh",
+                 "--quiet-messages"]) == 0
+    assert "robot kr125_dh.toml (KUKA KR 125/2 (DH))" in capsys.readouterr().out
+    assert main(["tutorial", "run", "kuka-dh", "08", "--robot", "kr125"]) == 2
+    assert "near name: kr125_dh, kr125_standard, kr125_universal" in capsys.readouterr().err
