@@ -189,7 +189,8 @@ def cmd_ik(args: argparse.Namespace) -> int:
     if args.current:
         host.move_to(joints_to_internal(robot, args.current, "--current"))
     res = host.inverse(target, number=args.kin, sub_id=args.sub_id)
-    rows, misses = [], []  # a robot with < 4 axes is checked on positions only
+    tol_mm, tol_rad, position_only = _ik_tolerance(args, robot, res.number)
+    rows, misses = [], []
     for k in range(res.configs):
         w = Warn(int(res.warnings[k]))
         row: dict[str, Any] = {"config": k, "warning": w.label, "q": None, "error_mm": None,
@@ -200,12 +201,14 @@ def cmd_ik(args: argparse.Namespace) -> int:
         dp, da = round_trip_error(host.forward(res.q[k]), target)
         row.update(q=[float(x) for x in joints_to_user(robot, res.q[k])], error_mm=dp,
                    error_deg=da)
-        if w in REACHED and not (dp <= TOL_MM and (robot.dofs < 4 or da * RAD <= TOL_RAD)):
+        if w in REACHED and not (dp <= tol_mm and (position_only or da * RAD <= tol_rad)):
             misses.append(k)
     if args.json:
         emit_json({"robot": robot.name, "number": res.number, "sub_id": res.sub_id,
                    "name": res.name, "pose": list(map(float, args.pose)),
-                   "configurations": rows, "misses": misses, "messages": list(res.messages)})
+                   "configurations": rows, "misses": misses,
+                   "tolerance": {"mm": tol_mm, "rad": None if position_only else tol_rad},
+                   "messages": list(res.messages)})
         return 1 if misses else 0
     print(f"{robot.name}: {res.number} - {res.name} (Sub_ID {res.sub_id})")
     for line in res.messages:
@@ -223,8 +226,32 @@ def cmd_ik(args: argparse.Namespace) -> int:
               f"{row['error_mm']:9.2e} {row['error_deg']:9.2e}{mark}")
     if misses:
         print(f"FAILED: {len(misses)} configuration(s) flagged reached miss the target by more "
-              f"than {TOL_MM:g} mm / {TOL_RAD:g} rad: {', '.join(map(str, misses))}")
+              f"than {tol_mm:g} mm" + ("" if position_only else f" / {tol_rad:.3g} rad")
+              + f": {', '.join(map(str, misses))}")
     return 1 if misses else 0
+
+
+def _ik_tolerance(args: argparse.Namespace, robot: Robot, number: int
+                  ) -> tuple[float, float, bool]:
+    """How far [mm, rad] a configuration flagged reached may lie from its target, and
+    whether only positions count: --tol-mm / --tol-deg, else the numerical solver's own
+    tolerances for 14 (EASY-ROB's 0.1 mm / 0.1 deg unless the robot file says otherwise),
+    else 1e-6 mm / 1e-6 rad. A robot with < 4 axes, or 14 with a rotation masked out, is
+    checked on positions only."""
+    tol_mm, tol_rad, position_only = TOL_MM, TOL_RAD, robot.dofs < 4
+    if number == 14:
+        from .solvers.numerical import NumericalOptions
+
+        opt = NumericalOptions.from_robot(robot)
+        tol_mm, tol_rad = opt.tol_trans, opt.tol_rot
+        position_only = position_only or not all(opt.mask[3:])
+    if args.tol_mm is not None:
+        tol_mm = args.tol_mm
+    if args.tol_deg is not None:
+        tol_rad = args.tol_deg * RAD
+    if tol_mm <= 0 or tol_rad <= 0:
+        raise UsageError("--tol-mm and --tol-deg must be > 0")
+    return tol_mm, tol_rad, position_only
 
 
 def cmd_new_plugin(args: argparse.Namespace) -> int:
@@ -366,6 +393,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--sub-id", type=int, help="Sub_ID (default: robot file)")
     s.add_argument("--current", type=num, nargs="+", metavar="Q",
                    help="current joints (deg/mm), where the numerical solver starts")
+    s.add_argument("--tol-mm", type=num, help="how far a configuration flagged reached may "
+                   "miss, mm (default 1e-6; 14: its own tolerance)")
+    s.add_argument("--tol-deg", type=num, help="the same for the orientation, deg (default "
+                   "1e-6 rad; 14: its own tolerance)")
     add_plugin_options(s)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_ik)

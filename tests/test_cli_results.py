@@ -191,3 +191,15 @@ def test_tutorial_run_shows_progress_on_stderr_when_it_takes_long(monkeypatch, c
     monkeypatch.setattr(_format.Progress, "delay", 3600.0)
     assert main(["tutorial", "run", "scara-dh", "04"]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_ik_holds_the_numerical_solver_to_its_own_tolerance(capsys):
+    argv = ["ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10", "--kin", "14"]
+    assert main([*argv, "--json"]) == 0  # converged to 0.1 mm / 0.1 deg, EASY-ROB's default
+    res = no_nan_json(capsys.readouterr().out)
+    assert res["tolerance"] == {"mm": 0.1, "rad": pytest.approx(0.1 * np.pi / 180)}
+    err = res["configurations"][0]["error_mm"]
+    assert res["configurations"][0]["warning"] == "OK" and 1e-9 < err < 0.1
+    assert main([*argv, "--tol-mm", f"{err / 2}"]) == 1
+    assert "<-- OK but misses the target" in capsys.readouterr().out
+    assert main([*argv, "--tol-mm", "0"]) == 2
