@@ -194,8 +194,8 @@ def run_stage(series: str, stage_id: str, robot: str | Path | None = None, *,
         misses = []
         for k in range(res.configs):
             w = int(res.warnings[k])
-            if w in (WARN_CNFG, WARN_NO_INVKIN):
-                errs_mm.append(None)
+            if w in (WARN_CNFG, WARN_NO_INVKIN) or not np.all(np.isfinite(res.q[k])):
+                errs_mm.append(None)  # not provided, or joints left unset (Unreach)
                 errs_rad.append(None)
                 continue
             Tq = host.forward(res.q[k])
@@ -240,8 +240,10 @@ def format_run(run: StageRun, messages: bool = True) -> str:
             err = "" if e_mm is None else f"  err {e_mm:.1e} mm" + (
                 "" if e_rad is None else f" {e_rad:.1e} rad")
             mark = "  <-- OK but misses the target" if k in t.misses else ""
-            lines.append(f"  cfg {k}: {fmt_vec(joints_to_user(rob, t.q[k]), 9, 3)}  "
-                         f"{w.label:<11}{err}{mark}")
+            q = t.q[k]
+            joints = fmt_vec(joints_to_user(rob, q), 9, 3) if np.all(np.isfinite(q)) else \
+                f"{'(joints unset)':<{10 * len(q) - 1}}"
+            lines.append(f"  cfg {k}: {joints}  {w.label:<11}{err}{mark}")
     if run.solved_nothing:
         lines.append("stage 00 solves nothing and says so: every configuration is No InvKin")
     lines.append("result: " + ("every configuration marked OK reaches its target" if run.ok

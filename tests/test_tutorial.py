@@ -289,3 +289,21 @@ def test_tutorial_run_robot_takes_a_shipped_name_too(capsys):
     assert "robot kr125_dh.toml (KUKA KR 125/2 (DH))" in capsys.readouterr().out
     assert main(["tutorial", "run", "kuka-dh", "08", "--robot", "kr125"]) == 2
     assert "near name: kr125_dh, kr125_standard, kr125_universal" in capsys.readouterr().err
+
+
+def test_your_version_may_leave_unreachable_joints_unset(tmp_path, capsys):
+    src = _stage_file("scara-dh", "06").read_text()
+    write = "        inq_q(soln)[:] = q\n"
+    assert write in src
+    # EASY-ROB style: configuration 0 flagged Unreach, its joints not written
+    mine = tmp_path / "my_stage.py"
+    mine.write_text(src.replace(write, "        if soln == 0:\n"
+                                       "            warnings[soln] = WARN_UNREACH\n"
+                                       "            continue\n" + write))
+    code = main(["tutorial", "run", "scara-dh", "06", "--plugins", str(mine), "--quiet-messages"])
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "cfg 0: (joints unset)" in out and "nan" not in out
+    assert main(["tutorial", "run", "scara-dh", "06", "--plugins", str(mine), "--json"]) == 0
+    res = json.loads(capsys.readouterr().out, parse_constant=lambda c: pytest.fail(c))
+    assert res["targets"][0]["q"][0] == [None] * 4
