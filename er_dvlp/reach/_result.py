@@ -1,0 +1,197 @@
+"""The labelled result of a reachability map, and its ``.npz`` (or zarr) file.
+
+Arrays are indexed ``[ix, iy, iz, ...]`` over the grid axes ``x, y, z`` (voxel centres,
+mm, base coordinates). Saved maps reload exactly (same arrays bit for bit, same labels).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..warnings import Warn
+from ._grid import Grid, ReachError
+from ._orient import OrientationSet
+
+__all__ = ["CODE_LABELS", "FORMAT", "LAYERS", "ReachMap", "load_map"]
+
+FORMAT = "er_dvlp.reach/1"
+#: The warning codes counted per configuration, in the order of ``counts``' last axis.
+CODE_LABELS: tuple[str, ...] = tuple(w.label for w in Warn)
+#: Optional second layers and their units.
+LAYERS = {"manipulability": "sqrt(det(J J^T)), mm and rad mixed",
+          "limits": "fraction of the travel range (0 on a limit, 0.5 mid-range)"}
+_ARRAYS = ("x", "y", "z", "fraction", "counts", "rotations", "layer", "base")
+
+
+@dataclass(frozen=True, eq=False)
+class ReachMap:
+    """A reachability map of one robot and solver.
+
+    ``step``: grid step [mm]. ``fraction (nx, ny, nz)``: share of the orientations
+    reached at each voxel; an orientation is reached if some configuration is OK (or
+    Singular too, when ``count_singular``). ``counts (nx, ny, nz, configs, codes)``
+    (uint16): per configuration, how many orientations got each warning code
+    (:data:`CODE_LABELS`: OK, Unreach, Singular, SWE Exceed, Cnfg, No InvKin; they add
+    up to the orientation count). ``layer (nx, ny, nz)`` or None: the best value of the
+    second layer ``layer_name`` over the reached (orientation, configuration) pairs (NaN
+    where nothing is reached). ``base (4, 4)``: the robot's base frame bT0.
+    """
+
+    x: NDArray[np.float64]
+    y: NDArray[np.float64]
+    z: NDArray[np.float64]
+    fraction: NDArray[np.float64]
+    counts: NDArray[np.uint16]
+    step: float
+    orientations: OrientationSet
+    robot: str
+    number: int
+    sub_id: int
+    solver: str
+    config_labels: tuple[str, ...]
+    count_singular: bool = False
+    layer_name: str | None = None
+    layer: NDArray[np.float64] | None = None
+    base: NDArray[np.float64] = field(default_factory=lambda: np.eye(4))
+    robot_file: str = ""
+
+    # --- derived ----------------------------------------------------------------
+    @property
+    def grid(self) -> Grid:
+        return Grid(self.x, self.y, self.z, self.step)
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return self.fraction.shape  # type: ignore[return-value]
+
+    def reached(self, config: int | None = None) -> NDArray[np.float64]:
+        """``(nx, ny, nz)`` fraction of orientations reached in ``config`` alone (OK, or
+        Singular too when ``count_singular``); ``None``: :attr:`fraction`."""
+        if config is None:
+            return self.fraction
+        c = self.counts[..., config, :]
+        ok = c[..., int(Warn.OK)].astype(np.float64)
+        if self.count_singular:
+            ok += c[..., int(Warn.SINGULAR)]
+        return ok / len(self.orientations)
+
+    def voxel_volume_mm3(self) -> float:
+        return self.step ** 3
+
+    def reachable_volume_mm3(self, min_fraction: float = 0.0) -> float:
+        """Volume [mm^3] of the voxels whose fraction exceeds ``min_fraction`` (default:
+        any orientation reached), or reaches 1 when ``min_fraction`` is 1."""
+        sel = self.fraction >= 1.0 if min_fraction >= 1.0 else self.fraction > min_fraction
+        return float(np.count_nonzero(sel)) * self.voxel_volume_mm3()
+
+    def index(self, axis: str, value: float) -> int:
+        """Index of the grid plane nearest ``value`` [mm] on ``axis`` ('x', 'y' or 'z');
+        refuses a value more than half a step outside the grid."""
+        if axis not in ("x", "y", "z"):
+            raise ReachError(f"slice axis {axis!r}: give x, y or z")
+        a = getattr(self, axis)
+        i = int(np.argmin(np.abs(a - value)))
+        if abs(a[i] - value) > 0.5 * self.step + 1e-9:
+            raise ReachError(f"slice {axis} = {value:g} mm lies outside the map "
+                             f"({axis} {a[0]:g} .. {a[-1]:g} mm)")
+        return i
+
+    def equal(self, other: ReachMap) -> bool:
+        """Same arrays bit for bit and same labels."""
+        if self._meta() != other._meta():
+            return False
+        return all(_same(a, b) for a, b in zip(self._arrays().values(),
+                                                 other._arrays().values(), strict=True))
+
+    # --- files ------------------------------------------------------------------
+    def _meta(self) -> dict[str, Any]:
+        return {"format": FORMAT, "robot": self.robot, "robot_file": self.robot_file,
+                "number": self.number, "sub_id": self.sub_id, "solver": self.solver,
+                "config_labels": list(self.config_labels), "code_labels": list(CODE_LABELS),
+                "orientations": self.orientations.spec, "count_singular": self.count_singular,
+                "layer_name": self.layer_name, "step_mm": self.step,
+                "units": {"x": "mm", "y": "mm", "z": "mm", "fraction": "1",
+                          "counts": "orientations", "rotations": "1", "base": "mm",
+                          "layer": LAYERS.get(self.layer_name or "", "")},
+                "dims": {"fraction": ["x", "y", "z"],
+                         "counts": ["x", "y", "z", "config", "code"],
+                         "rotations": ["orientation", "row", "column"],
+                         "layer": ["x", "y", "z"]}}
+
+    def _arrays(self) -> dict[str, NDArray[Any]]:
+        arr = {"x": self.x, "y": self.y, "z": self.z, "fraction": self.fraction,
+               "counts": self.counts, "rotations": self.orientations.rotations,
+               "base": np.asarray(self.base)}
+        if self.layer is not None:
+            arr["layer"] = self.layer
+        return arr
+
+    def save(self, path: str | Path) -> Path:
+        """Write the map: ``.npz`` (numpy, always) or ``.zarr`` (a folder; needs zarr).
+
+        Arrays keep their dtypes; labels and units go into a JSON string ``meta``.
+        """
+        p = Path(path)
+        if not p.parent.exists():
+            raise ReachError(f"{p}: folder {p.parent} does not exist")
+        meta = json.dumps(self._meta())
+        if p.suffix == ".zarr":
+            from ._zarr import save_zarr
+
+            save_zarr(p, self._arrays(), meta)
+            return p
+        if p.suffix != ".npz":
+            raise ReachError(f"{p}: a map file ends in .npz (or .zarr where zarr is installed)")
+        np.savez_compressed(p, meta=np.array(meta), **self._arrays())
+        return p
+
+    def __repr__(self) -> str:
+        nx, ny, nz = self.shape
+        return (f"ReachMap({self.robot!r}, slot {self.number}, {nx}x{ny}x{nz} voxels at "
+                f"{self.step:g} mm, {len(self.orientations)} orientations "
+                f"{self.orientations.spec})")
+
+
+def _same(a: NDArray[Any], b: NDArray[Any]) -> bool:
+    return a.dtype == b.dtype and a.shape == b.shape and bool(
+        np.array_equal(a, b, equal_nan=a.dtype.kind == "f"))
+
+
+def load_map(path: str | Path) -> ReachMap:
+    """Read a map written by :meth:`ReachMap.save` (``.npz`` or ``.zarr``)."""
+    p = Path(path)
+    if not p.exists():
+        raise ReachError(f"{p}: no such map file")
+    try:
+        if p.suffix == ".zarr":
+            from ._zarr import load_zarr
+
+            arrays, meta_text = load_zarr(p)
+        else:
+            with np.load(p, allow_pickle=False) as f:
+                arrays = {k: f[k] for k in f.files if k != "meta"}
+                meta_text = str(f["meta"]) if "meta" in f.files else ""
+        meta = json.loads(meta_text)
+    except (OSError, ValueError, KeyError) as exc:
+        raise ReachError(f"{p}: not a reachability map ({exc})") from None
+    if not isinstance(meta, dict) or meta.get("format") != FORMAT:
+        raise ReachError(f"{p}: not a reachability map of this version (format "
+                         f"{meta.get('format') if isinstance(meta, dict) else '?'!r}, "
+                         f"expected {FORMAT!r})")
+    missing = [k for k in _ARRAYS if k not in arrays and k != "layer"]
+    if missing:
+        raise ReachError(f"{p}: map file lacks {', '.join(missing)}")
+    return ReachMap(
+        x=arrays["x"], y=arrays["y"], z=arrays["z"], fraction=arrays["fraction"],
+        counts=arrays["counts"], step=float(meta["step_mm"]),
+        orientations=OrientationSet(meta["orientations"], arrays["rotations"]),
+        robot=meta["robot"], number=int(meta["number"]), sub_id=int(meta["sub_id"]),
+        solver=meta["solver"], config_labels=tuple(meta["config_labels"]),
+        count_singular=bool(meta["count_singular"]), layer_name=meta["layer_name"],
+        layer=arrays.get("layer"), base=arrays["base"], robot_file=meta["robot_file"])
