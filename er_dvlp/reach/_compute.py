@@ -8,6 +8,7 @@ same function on the same blocks, so their maps are equal bit for bit.
 
 from __future__ import annotations
 
+import os
 import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -123,6 +124,18 @@ def _layer_values(robot: Robot, layer: str, q: Array) -> Array:
     return margin.min(axis=1)
 
 
+def _check_memory(nbytes: int) -> None:
+    """Refuse a map whose arrays would take more than half the machine's memory."""
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return
+    if nbytes > total // 2:
+        raise ReachError(f"the map needs {nbytes / 2**30:.3g} GiB of memory, more than half "
+                         f"of this machine's {total / 2**30:.3g} GiB; take a larger step, a "
+                         "smaller box or fewer configurations")
+
+
 def compute_map(
     robot: Robot | str | Path,
     grid: Grid,
@@ -165,6 +178,7 @@ def compute_map(
     first[:3, :3] = orientations.rotations[0]
     first[:3, 3] = grid.points(0, 1)[0]
     probe = host.inverse(first @ np.linalg.inv(r.tool), number=number, sub_id=sub_id)
+    _check_memory(grid.size * (8 + probe.configs * len(_CODES) * 2 + (8 if layer else 0)))
     entry = host.entry(probe.number)
     job = Job(token=uuid.uuid4().hex, robot=r.replace(bodies=()), plugins=plugin_paths,
               entry_points=entry_points, number=probe.number, sub_id=probe.sub_id,

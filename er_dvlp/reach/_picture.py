@@ -63,10 +63,15 @@ def save_slice(m: ReachMap, axis: str, value: float, path: str | Path, *,
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=2, fontsize=8,
               frameon=False)
     ax.set_title(title or (f"{m.robot}, slot {m.number} ({m.solver})\n"
-                           f"slice {axis} = {plane:g} mm, {len(m.orientations)} orientations "
+                           f"slice {axis} = {plane:g} mm{_asked(plane, value)}, "
+                           f"{len(m.orientations)} orientations "
                            f"{m.orientations.spec}, step {m.step:g} mm"), fontsize=10)
     fig.tight_layout()
     out = Path(path)
     fig.savefig(out)
     plt.close(fig)
     return out
+
+
+def _asked(plane: float, value: float) -> str:
+    return "" if abs(plane - value) < 1e-9 else f" (grid plane nearest {value:g})"
