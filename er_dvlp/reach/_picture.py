@@ -35,8 +35,7 @@ def save_slice(m: ReachMap, axis: str, value: float, path: str | Path, *,
     au, av = getattr(m, u), getattr(m, v)
     h = 0.5 * m.step
     extent = (au[0] - h, au[-1] + h, av[0] - h, av[-1] + h)
-    cmap = plt.get_cmap("viridis").copy()
-    cmap.set_bad("#dddddd")
+    cmap = plt.get_cmap("viridis").with_extremes(bad="#dddddd")
     fig, ax = plt.subplots(figsize=(7.2, 6.0), dpi=100)
     img = ax.imshow(np.ma.masked_equal(sl.T, 0.0), origin="lower", extent=extent,
                     cmap=cmap, vmin=0.0, vmax=1.0, interpolation="nearest")
