@@ -20,8 +20,7 @@ ORI = reach.cone("-z", 45 * reach._orient.RAD, 8)
 
 @pytest.fixture(scope="module")
 def client():
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                       dashboard_address=None)
+    cluster = reach.local_cluster(2)  # LocalCluster(n_workers=2, threads_per_worker=1)
     c = distributed.Client(cluster)
     yield c
     c.close()

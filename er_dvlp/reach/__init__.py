@@ -13,6 +13,7 @@ Units: mm and radians in the API (degrees only in orientation specs and on the C
 from __future__ import annotations
 
 from ._compute import compute_map
+from ._dask import local_cluster
 from ._grid import MAX_VOXELS, Grid, ReachError
 from ._orient import OrientationSet, cone, fixed, parse_orientations, uniform
 from ._picture import save_slice
@@ -32,6 +33,7 @@ __all__ = [
     "cone",
     "fixed",
     "load_map",
+    "local_cluster",
     "parse_orientations",
     "save_slice",
     "summary",

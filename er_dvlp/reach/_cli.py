@@ -107,7 +107,7 @@ def _hms(seconds: float) -> str:
 def _client(address: str) -> tuple[Any, Any]:
     """A dask client for ``address`` (and the LocalCluster it started, or None)."""
     try:
-        from distributed import Client, LocalCluster
+        from distributed import Client
     except ImportError:
         raise ReachError("--scheduler needs dask.distributed: pip install 'er-dvlp[dask]'"
                          ) from None
@@ -115,8 +115,9 @@ def _client(address: str) -> tuple[Any, Any]:
         n = address.partition(":")[2] or "2"
         if not n.isdigit() or int(n) < 1:
             raise ReachError(f"--scheduler {address}: give local or local:N with N >= 1")
-        cluster = LocalCluster(n_workers=int(n), threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+        from ._dask import local_cluster
+
+        cluster = local_cluster(int(n))
         return Client(cluster), cluster
     try:
         return Client(address, timeout="10s"), None

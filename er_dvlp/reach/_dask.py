@@ -14,7 +14,7 @@ from typing import Any
 from ._compute import Job, Progress, solve_block
 from ._grid import ReachError
 
-__all__ = ["run_blocks"]
+__all__ = ["NO_TRIM", "local_cluster", "run_blocks"]
 
 
 def run_blocks(client: Any, job: Job, blocks: list[tuple[int, int]],
@@ -44,3 +44,26 @@ def run_blocks(client: Any, job: Job, blocks: list[tuple[int, int]],
                 progress(done, total)
     finally:
         client.cancel([f for f in futures if not f.done()])
+
+
+#: dask's nanny starts workers with ``MALLOC_TRIM_THRESHOLD_=65536``: that turns glibc's
+#: dynamic mmap threshold off, so every large numpy temporary is mapped and faulted in
+#: anew, and a block takes 2-3 times the CPU it takes in a plain process. Unset here.
+NO_TRIM = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+
+
+def local_cluster(n_workers: int = 2) -> Any:
+    """A ``distributed.LocalCluster`` of ``n_workers`` processes, 1 thread each, started
+    without dask's malloc trimming (see :data:`NO_TRIM`); use it with
+    ``distributed.Client(cluster)`` and close both when done."""
+    try:
+        import dask
+        from distributed import LocalCluster
+    except ImportError as exc:
+        raise ReachError("a local dask cluster needs dask.distributed: pip install "
+                         "'er-dvlp[dask]'") from exc
+    if n_workers < 1:
+        raise ReachError(f"a local cluster needs >= 1 worker, got {n_workers}")
+    with dask.config.set(NO_TRIM):
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None)
