@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 import er_dvlp as er
-from er_dvlp import plot
+from er_dvlp import plot, reach
 
 ROOT = Path(__file__).resolve().parents[1]
 IMG = ROOT / "docs" / "img"
@@ -30,6 +30,12 @@ def main() -> None:
     tr = kuka.jog_tcp(0.0, 200.0, 0.0, frame="world", steps=20, passes=2)
     plot.save_trace(kuka, tr, IMG / "kr125_trace.png",
                     title="DLL #10: TCP jogged 200 mm along world y, twice there and back")
+    # docs/reach.md: er-dvlp reach kr125_dh --kin 17 --box -2700 2700 -2700 2700 -400 3100
+    #   --step 100 --orientations cone:-z,30,16, then reach-show --slice z=1200
+    grid = reach.Grid.box([-2700, 2700, -2700, 2700, -400, 3100], 100)
+    kmap = reach.compute_map(kuka.robot, grid, reach.parse_orientations("cone:-z,30,16"),
+                             number=17)
+    reach.save_slice(kmap, "z", 1200, IMG / "reach_kr125_z1200.png")
     for p in sorted(IMG.glob("*.png")):
         print(p.relative_to(ROOT))
 
