@@ -125,6 +125,18 @@ def test_tool_frame_is_taken_off_the_targets():
     np.testing.assert_array_equal(m.counts, n.counts)
 
 
+def test_a_pickled_robot_gives_the_same_map():
+    # what a dask worker gets: the Robot object itself, no robot file
+    import pickle
+
+    robot = er.load_robot(KR125)
+    back = pickle.loads(pickle.dumps(robot.replace(bodies=())))
+    grid = Grid.box([0, 2000, -1000, 1000, 0, 2000], 500)
+    a = compute_map(robot, grid, reach.uniform(6), number=17, layer="manipulability")
+    b = compute_map(back, grid, reach.uniform(6), number=17, layer="manipulability")
+    assert a.equal(b)
+
+
 # --- orientation sets --------------------------------------------------------------
 
 

@@ -64,8 +64,7 @@ def test_cli_scheduler_address(client, local, tmp_path, capsys):
     args = ["reach", str(KR125), "--box", *map(str, b), "--step", "300", "--kin", "17",
             "--orientations", "cone:-z,45,8", "-o", str(out), "--quiet"]
     assert main([*args, "--scheduler", client.scheduler.address]) == 0
-    m = reach.load_map(out)
-    # the CLI's blocks are larger (the default size): same numbers all the same here
-    assert (m.counts == local.counts).all() and (m.fraction == local.fraction).all()
+    m = reach.load_map(out)  # the CLI's blocks have the default size
+    assert m.equal(reach.compute_map(KR125, GRID, ORI, number=17))
     assert main([*args, "--scheduler", "tcp://127.0.0.1:9"]) == 2
     assert "cannot reach a dask scheduler" in capsys.readouterr().err

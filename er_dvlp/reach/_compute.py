@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..frames import invT
 from ..host import Host
 from ..plot import config_labels
 from ..robot import Robot, load_robot
@@ -88,7 +89,7 @@ def solve_block(job: Job, start: int, stop: int
     T[:, :, :3, :3] = job.rotations
     T[:, :, :3, 3] = P[:, None, :]
     T[:, :, 3, 3] = 1.0
-    bTt = (T @ np.linalg.inv(robot.tool)).reshape(v * m, 4, 4)  # TCP -> TIP targets
+    bTt = (T @ invT(robot.tool)).reshape(v * m, 4, 4)  # TCP -> TIP targets
     res = host.inverse(bTt, number=job.number, sub_id=job.sub_id)
     w = res.warnings.reshape(v, m, -1)
     if w.shape[2] != job.configs:
@@ -177,7 +178,7 @@ def compute_map(
     first = np.eye(4)
     first[:3, :3] = orientations.rotations[0]
     first[:3, 3] = grid.points(0, 1)[0]
-    probe = host.inverse(first @ np.linalg.inv(r.tool), number=number, sub_id=sub_id)
+    probe = host.inverse(first @ invT(r.tool), number=number, sub_id=sub_id)
     _check_memory(grid.size * (8 + probe.configs * len(_CODES) * 2 + (8 if layer else 0)))
     entry = host.entry(probe.number)
     job = Job(token=uuid.uuid4().hex, robot=r.replace(bodies=()), plugins=plugin_paths,
