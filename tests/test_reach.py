@@ -82,8 +82,6 @@ def test_sr6_map_equals_brute_force_and_sees_only_vertical_tools():
     assert ok.max() == 2 and (m.counts[..., int(er.WARN_UNREACH)] >= 1).all()
 
 
-@pytest.mark.xfail(strict=True, reason="built-in 19 takes a tool axis turned upside down "
-                   "(a = -z) for OK: its tilt check ignores the sign (solvers/scara.py)")
 def test_sr6_tool_turned_upside_down_is_unreach():
     grid = Grid.box([300, 300, 0, 0, 600, 600], 100)
     down = reach.fixed(0, np.pi, 0)  # the SR6's TIP points up (a = +z) in every pose

@@ -91,3 +91,13 @@ def test_random_scaras(l1, l2, l4z, base_z, d2, d4, off1):
 def test_non_scaras_are_refused(name):
     with pytest.raises(er.KinematicsError, match="not an RRTR SCARA"):
         _host(name).inverse(np.eye(4), number=19)
+
+
+def test_a_tool_axis_turned_upside_down_is_unreach_in_both_configurations():
+    """The SR6's TIP z axis is parallel to its vertical axes: a target with the z axis
+    turned over (a = -z) is no turn about z, and no configuration may call it OK."""
+    robot = er.load_robot("tutorial/robots/sr6_dh.toml")
+    T = robot.forward(np.array([0.3, -0.4, 120.0, 0.2]))
+    flip = np.diag([1.0, -1.0, -1.0, 1.0])  # a turn of pi about the TIP's x axis
+    res = er.Host(robot, entry_points=False).inverse(T @ flip, number=19)
+    assert (res.warnings == er.WARN_UNREACH).all()

@@ -82,7 +82,8 @@ def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
         d10 = R10 * P[g] + R11 * P[g + 1] + R12 * P[g + 2]
         d02 = R00 * P[g + 6] + R01 * P[g + 7] + R02 * P[g + 8]
         d12 = R10 * P[g + 6] + R11 * P[g + 7] + R12 * P[g + 8]
-        if math.hypot(d02, d12) > P[P_TILT]:
+        d22 = R20 * P[g + 6] + R21 * P[g + 7] + R22 * P[g + 8]
+        if math.hypot(d02, d12) > P[P_TILT] or d22 < 0.0:  # tilted, or upside down
             unreach = True
         psi = math.atan2(d10, d00)
         ang_c = math.atan2(c1, c0)

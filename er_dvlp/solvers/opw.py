@@ -211,8 +211,8 @@ def _geometry(robot: Robot) -> OPWGeometry:
 
 def _params(robot: Robot) -> Array:
     """The geometry as the kernel's parameter array (layout: er_dvlp._kernels.opw)."""
+    g = geometry(robot)  # a robot outside the family is refused before any compile
     K = load("opw")
-    g = geometry(robot)
     P = np.zeros(K.NP)
     P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
     P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip

@@ -97,8 +97,8 @@ def _geometry(robot: Robot) -> ScaraGeometry:
 
 def _params(robot: Robot) -> Array:
     """The geometry as the kernel's parameter array (layout: er_dvlp._kernels.scara)."""
+    g = geometry(robot)  # a robot outside the family is refused before any compile
     K = load("scara")
-    g = geometry(robot)
     P = np.zeros(K.NP)
     P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
     P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip
