@@ -34,11 +34,6 @@ def _bad_one() -> Any:
     return _BAD_ONE
 
 
-#: Built-ins whose single call is not their batch at N = 1: 14 writes its convergence
-#: line to the message window in its single path only.
-_SINGLE_PATH = frozenset({14})
-
-
 class Selection:
     """One (number, sub_id) of a host, resolved once: the entry, what the call asks for,
     and the reusable KinContexts (a pool: a host used from two threads, or re-entered
@@ -51,8 +46,7 @@ class Selection:
                  dofs: int) -> None:
         self.e, self.configs, self.sub_id, self.note = e, configs, sub_id, note
         self.labels = e.labels[:configs]
-        self.via_batch = e.builtin and e.inverse_batch is not None and \
-            e.slot not in _SINGLE_PATH
+        self.via_batch = e.builtin and e.inverse_batch is not None
         self.pool: list[KinContext] = []
         self.q0 = np.full((configs, dofs), np.nan)  # what inq_q(k) holds before the call
         self.w0 = np.full(configs, _CNFG, dtype=np.int64)

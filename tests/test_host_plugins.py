@@ -129,6 +129,11 @@ def test_hosts_built_in_8_threads_at_once_all_get_the_finished_plugin(tmp_path):
 
 
 def test_labels_are_stored_on_the_entry_and_the_result(tmp_path):
+    from er_dvlp.solvers import opw
+
+    h17 = er.Host(KR_U, entry_points=False)
+    assert h17.entry(17).labels == opw.CONFIG_LABELS and len(set(opw.CONFIG_LABELS)) == 8
+    assert h17.inverse(np.eye(4), number=17).labels == opw.CONFIG_LABELS
     p = write(tmp_path, "lab.py", SLOT10.format(slot=5, extra=', labels=["only one"]'))
     h = er.Host(KR_U, plugins=[p], entry_points=False)
     assert h.entry(5).labels == ("only one",)
@@ -140,8 +145,8 @@ def test_labels_default_to_cfg_k(tmp_path):
     p = write(tmp_path, "nolab.py", SLOT10.format(slot=5, extra=""))
     h = er.Host(KR_U, plugins=[p], entry_points=False)
     assert h.entry(5).labels == ("cfg 0",)
-    assert h.entry(17).labels[:2] in (("cfg 0", "cfg 1"), h.entry(17).labels[:2])
-    assert len(h.inverse(np.eye(4), number=17).labels) == 8
+    assert h.entry(14).labels == ("cfg 0",)  # a built-in without labels
+    assert h.inverse(h.forward(np.full(6, 0.3)), number=14).labels == ("cfg 0",)
 
 
 @pytest.mark.parametrize("labels, says", [
