@@ -47,23 +47,29 @@ def jog(host: Host, dx: float, dy: float, dz: float, frame: str, steps: int, pas
     targets_tcp = np.broadcast_to(start_tcp, (len(path), 4, 4)).copy()
     targets_tcp[:, :3, 3] += path[:, None] * offset
     targets = targets_tcp @ invT(host.robot.tool)
-    points, qs, failed, done = [start_tcp[:3, 3].copy()], [host._q.copy()], [], []
-    for i, target in enumerate(targets):
+    m = len(path) + 1
+    commanded = np.empty((m, 3))
+    commanded[0] = start_tcp[:3, 3]
+    commanded[1:] = targets_tcp[:, :3, 3]
+    points = np.full((m, 3), np.nan)
+    qs = np.full((m, host.robot.dofs), np.nan)
+    points[0], qs[0] = start_tcp[:3, 3], host._q
+    failed = []
+    for i, target in enumerate(targets, start=1):
         res = host.inverse(target, number=number)
         if int(res.warnings[k]) not in _REACHED:
             failed.append(i)
             continue
         host._set_q(res.q[k])
-        qs.append(res.q[k].copy())
-        points.append(host.forward_tcp(res.q[k])[:3, 3])
-        done.append(i)
-    pts = np.array(points)
-    host._trace.extend(pts)
-    commanded = targets_tcp[:, :3, 3]
+        qs[i] = res.q[k]
+        points[i] = host.forward_tcp(res.q[k])[:3, 3]
+    reached = np.isfinite(points[:, 0])
+    host._trace.extend(points[reached])
+    pts, cmd = points[reached], commanded[reached]
     u = offset / (np.linalg.norm(offset) or 1.0)
-    rel = pts - pts[0]
+    rel = pts - commanded[0]
     perp = rel - (rel @ u)[:, None] * u
     straightness = float(np.linalg.norm(perp, axis=1).max())
-    miss = np.linalg.norm(pts[1:] - commanded[done], axis=1) if done else np.zeros(1)
-    return TraceResult(pts, np.array(qs), k, straightness, float(miss[-1]), tuple(failed),
+    miss = np.linalg.norm(pts - cmd, axis=1)
+    return TraceResult(points, qs, k, straightness, float(miss[-1]), tuple(failed),
                        commanded, float(miss.max()), float(tol))

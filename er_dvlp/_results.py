@@ -75,18 +75,17 @@ class InverseResult:
 class TraceResult:
     """A TCP jog: where the TCP was commanded to go and where it went.
 
-    ``targets`` ``(M, 3)``: the commanded TCP point [mm] of every step, on the line start
-    TCP + s * offset; ``failed``: indices (into ``targets``) of the steps whose
-    configuration was not reached (Unreach, Cnfg, No InvKin), skipped; ``points``
-    ``(1 + reached, 3)``: the start TCP, then the TCP positions reached [mm], from the
-    forward kinematics of the joints the inverse returned, in step order; ``q`` the
-    joints of those rows; ``config``: the configuration index followed.
+    Rows are steps, the start first: ``targets`` ``(M, 3)`` the commanded TCP points
+    [mm] (start TCP + s * offset); ``points`` ``(M, 3)`` the TCP positions reached, from
+    the forward kinematics of the joints the inverse returned (NaN where a step failed);
+    ``q`` ``(M, dofs)`` those joints (NaN where failed); ``failed``: row indices of the
+    steps whose configuration was not reached (Unreach, Cnfg, No InvKin), skipped;
+    ``config``: the configuration index followed.
 
-    ``deviation``: largest distance [mm] of a reached point from its step's commanded
-    point; ``straightness``: largest distance [mm] of a point from the commanded line;
-    ``drift``: distance [mm] of the last reached point from its commanded point (the
-    start after back-and-forth passes, the end of a single move). All ~0 for a correct
-    inverse. ``tol`` [mm]: the tolerance of :attr:`passed`.
+    ``deviation``: largest distance [mm] of a reached point from its commanded point;
+    ``straightness``: largest distance [mm] of a reached point from the commanded line;
+    ``drift``: distance [mm] of the last reached point from its commanded point. All
+    ~0 for a correct inverse. ``tol`` [mm]: the tolerance of :attr:`passed`.
     """
 
     points: Array
@@ -107,7 +106,7 @@ class TraceResult:
 
     @property
     def reached(self) -> NDArray[np.bool_]:
-        """``(M,)`` True for the steps that were reached (the rows of ``targets``)."""
-        ok = np.ones(len(self.targets), dtype=bool)
+        """``(M,)`` True for the rows whose step was reached."""
+        ok = np.ones(len(self.points), dtype=bool)
         ok[list(self.failed)] = False
         return ok

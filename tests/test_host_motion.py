@@ -165,13 +165,13 @@ def pallet():
 def test_a_correct_jog_passes_and_carries_its_commanded_points(pallet):
     pallet.move_to(np.array([0.3, 0.4, 0.2, 0.1]))
     start = pallet.forward_tcp(pallet.q)[:3, 3]
-    d = np.array([100.0, -50.0, 30.0])
-    tr = pallet.jog_tcp(*d, steps=10)
-    assert tr.targets.shape == (10, 3) and tr.points.shape == (11, 3)
-    np.testing.assert_allclose(tr.points[0], start)
-    np.testing.assert_allclose(tr.targets[-1], start + d, atol=1e-9)
-    np.testing.assert_allclose(tr.targets[4], start + 0.5 * d, atol=1e-9)
-    assert tr.passed and tr.deviation < 1e-9 and tr.tol == TRACE_TOL and tr.reached.all()
+    tr = pallet.jog_tcp(100.0, -50.0, 30.0, steps=10)
+    assert tr.targets.shape == tr.points.shape == (11, 3)
+    np.testing.assert_allclose(tr.targets[0], start)
+    np.testing.assert_allclose(tr.targets[-1], start + np.array([100.0, -50.0, 30.0]), atol=1e-9)
+    np.testing.assert_allclose(tr.targets[5], start + 0.5 * np.array([100.0, -50.0, 30.0]),
+                               atol=1e-9)
+    assert tr.passed and tr.deviation < 1e-9 and tr.tol == TRACE_TOL
 
 
 def test_a_jog_that_runs_along_the_line_but_too_far_does_not_pass(tmp_path):
@@ -203,6 +203,7 @@ def test_steps_not_reached_are_listed_and_the_trace_does_not_pass(pallet):
     pallet.move_to(np.array([0.3, 0.4, 0.2, 0.1]))
     tr = pallet.jog_tcp(1e5, 0.0, 0.0, steps=10)
     assert tr.failed and not tr.passed
-    assert len(tr.points) == 1 + 10 - len(tr.failed) == 1 + tr.reached.sum()
-    assert tr.targets.shape == (10, 3) and not tr.reached[list(tr.failed)].any()
-    assert np.isfinite(tr.points).all() and np.isfinite(pallet.trace).all()
+    assert np.isnan(tr.points[list(tr.failed)]).all()
+    assert np.isfinite(tr.targets).all()
+    assert not tr.reached[list(tr.failed)].any() and tr.reached[0]
+    assert np.isfinite(pallet.trace).all()
