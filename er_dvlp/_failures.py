@@ -71,5 +71,5 @@ def mark_interrupt(exc: KeyboardInterrupt, where: str) -> KeyboardInterrupt:
     exc.er_dvlp_where = where  # type: ignore[attr-defined]
     exc.add_note(f"interrupted in {where}")
     if not exc.args:
-        exc.args = (f"interrupted in {where}",)
+        exc.args = (where,)  # the CLI prints "interrupted (<where>)"
     return exc
