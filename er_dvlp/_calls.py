@@ -40,13 +40,14 @@ class Selection:
     from a plugin, takes a second one)."""
 
     __slots__ = ("configs", "e", "labels", "note", "pool", "q0", "sub_id", "via_batch",
-                 "w0")
+                 "w0", "whole")
 
     def __init__(self, e: KinematicsEntry, configs: int, sub_id: int, note: str | None,
                  dofs: int) -> None:
         self.e, self.configs, self.sub_id, self.note = e, configs, sub_id, note
         self.labels = e.labels[:configs]
         self.via_batch = e.builtin and e.inverse_batch is not None
+        self.whole = configs == e.configs  # the call takes every configuration
         self.pool: list[KinContext] = []
         self.q0 = np.full((configs, dofs), np.nan)  # what inq_q(k) holds before the call
         self.w0 = np.full(configs, _CNFG, dtype=np.int64)
@@ -64,28 +65,27 @@ def context(host: Host, sel: Selection) -> KinContext:
 
 
 def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
-    """One checked target ``T (4, 4)`` through the selection's solver."""
+    """One checked target ``T (1, 4, 4)`` through the selection's solver."""
     e, configs = sel.e, sel.configs
     ctx = sel.pool.pop() if sel.pool else KinContext(
         host.robot, host._q, configs, sel.sub_id, e.slot)
-    ctx.messages = []
     ctx.q_solut = host._qv
     token = _ACTIVE.set(ctx)
     try:
         if sel.via_batch:
-            ans = e.inverse_batch(T[None])
+            ans = e.inverse_batch(T)
         else:
             ctx.q = sel.q0.copy()
             ctx.warnings = sel.w0.copy()
             T.setflags(write=False)  # the plugin's own copy, read-only
-            ans = e.inverse(T)
+            ans = e.inverse(T[0])
     except (Exception, KeyboardInterrupt, SystemExit) as exc:
         plugin_failed(e, "inverse", exc)
     finally:
         _ACTIVE.reset(token)
     if sel.via_batch:
         q3, w2 = ans  # the host's own solvers answer in shape
-        q, w = q3[0, :configs], w2[0, :configs]
+        q, w = (q3[0], w2[0]) if sel.whole else (q3[0, :configs], w2[0, :configs])
     else:
         if ans is None:
             q, w = ctx.q, ctx.warnings
@@ -93,7 +93,11 @@ def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
             q, w = from_pairs(e, ans, configs, host._dofs, ctx.q, ctx.warnings)
         if (_BAD_ONE or _bad_one())(q, w, CODE_MIN, CODE_MAX) >= 0:
             check_arrays(e, q[None], w[None], "inverse")
-    msgs = tuple(ctx.messages) if ctx.messages else ()
+    if ctx.messages:
+        msgs = tuple(ctx.messages)
+        ctx.messages = []
+    else:
+        msgs = ()
     sel.pool.append(ctx)
     if sel.note:
         msgs = (sel.note, *msgs)
@@ -130,6 +134,7 @@ def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
         finally:
             _ACTIVE.reset(token)
         msgs += ctx.messages
+        ctx.messages = []  # a context goes back to the pool empty
         sel.pool.append(ctx)
         if progress is not None:
             progress(s + m, n)

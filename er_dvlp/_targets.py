@@ -39,8 +39,9 @@ def _kernels() -> list[Any]:
 
 
 def check_one(T: Array) -> Array:
-    """One frame ``T (4, 4)`` checked into a new array (see :func:`check_block`)."""
-    out = np.empty((4, 4))
+    """One frame ``T (4, 4)`` checked into a new ``(1, 4, 4)`` array (see
+    :func:`check_block`)."""
+    out = np.empty((1, 4, 4))
     if (_KERNELS or _kernels())[1](T, TARGET_TOL, out):
         check_frame(T, NAME, tol=TARGET_TOL)  # raises with what is wrong
         raise FrameError(f"{NAME}: not a proper frame")  # pragma: no cover - same checks

@@ -260,7 +260,7 @@ class Host:
         if sel is None:
             sel = self._select(number, sub_id)
         if type(bTt) is np.ndarray and bTt.dtype is _F64 and bTt.shape == (4, 4):
-            T = np.empty((4, 4))  # the common case, inline: one kernel call
+            T = np.empty((1, 4, 4))  # the common case, inline: one kernel call
             if (_KERNELS or _kernels())[1](bTt, TARGET_TOL, T):
                 check_one(bTt)  # raises with what is wrong
             return call_one(self, sel, T)

@@ -293,6 +293,13 @@ def test_batch_equals_one_by_one(tmp_path):
         np.testing.assert_array_equal(res.q[i], one.q)
 
 
+def test_messages_belong_to_their_call(tmp_path):
+    h = host(echo(tmp_path))
+    assert h.inverse(np.stack([np.eye(4)] * 3), number=5).messages == ("called",) * 3
+    assert h.inverse(np.eye(4), number=5).messages == ("called",)
+    assert h.inverse(np.eye(4), number=5).messages == ("called",)
+
+
 def test_messages_reach_the_logger(tmp_path, caplog):
     caplog.set_level(logging.INFO, logger="er_dvlp.messages")
     host(echo(tmp_path)).inverse(np.eye(4), number=5)

@@ -78,10 +78,11 @@ def check_targets(T, tol, out):  # type: ignore[no-untyped-def]
     return -1
 
 
-@nb.njit(nb.int64(nb.float64[:, :], nb.float64, nb.float64[:, :]), cache=True)
+@nb.njit(nb.int64(nb.float64[:, :], nb.float64, nb.float64[:, :, :]), cache=True)
 def check_target(T, tol, out):  # type: ignore[no-untyped-def]
-    """:func:`check_targets` of one frame ``T (4, 4)``: 0 if accepted, else -1."""
-    return 0 if _frame(T, tol, out) else -1
+    """:func:`check_targets` of one frame ``T (4, 4)`` into ``out (1, 4, 4)`` (the shape a
+    batch solver takes): 0 if accepted, else -1."""
+    return 0 if _frame(T, tol, out[0]) else -1
 
 
 @nb.njit(nb.int64(nb.float64[:, :, :], nb.int64[:, :], nb.int64, nb.int64), cache=True)
