@@ -259,7 +259,8 @@ class Host:
             and (sub_id is None or type(sub_id) is int)) else None
         if sel is None:
             sel = self._select(number, sub_id)
-        if type(bTt) is np.ndarray and bTt.dtype is _F64 and bTt.shape == (4, 4):
+        if type(bTt) is np.ndarray and bTt.shape == (4, 4) and (
+                bTt.dtype is _F64 or bTt.dtype == _F64):  # kernels' arrays: another instance
             T = np.empty((1, 4, 4))  # the common case, inline: one kernel call
             if (_KERNELS or _kernels())[1](bTt, TARGET_TOL, T):
                 check_one(bTt)  # raises with what is wrong
