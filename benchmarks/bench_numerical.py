@@ -12,6 +12,7 @@ import os
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +36,18 @@ def header(title: str) -> None:
     print("| measure | value | target | met |\n|---|---|---|---|")
 
 
+def cpu_rate(f: Callable[[], object], n: int, repeat: int = 3) -> float:
+    """Items per CPU second of this process (median): less sensitive than wall time to
+    other jobs on a shared machine."""
+    f()
+    out = []
+    for _ in range(repeat):
+        t = time.process_time()
+        f()
+        out.append(n / max(time.process_time() - t, 1e-9))
+    return statistics.median(out)
+
+
 def problem(robot: er.Robot, n: int, seed: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """n reachable targets (FK of random joints in the ranges) and n random starts."""
     rng = np.random.default_rng(seed)
@@ -48,6 +61,8 @@ def bench_fk() -> None:
     Q = np.random.default_rng(0).uniform(r.lower, r.upper, (100_000, 6))
     rate = 1e5 / timed(lambda: r.forward(Q))
     row("FK batch of 100k, poses/s", f"{rate / 1e6:.2f} M", ">= 3 M", rate >= 3e6)
+    cpu = cpu_rate(lambda: r.forward(Q), 100_000)
+    row("FK batch of 100k, poses per CPU second", f"{cpu / 1e6:.2f} M", ">= 3 M", cpu >= 3e6)
     q = Q[0]
     t1 = timed(lambda: r.forward(q), number=20_000)
     row("FK single `Robot.forward(q)`", f"{t1 * 1e6:.2f} us", "<= 3 us", t1 <= 3e-6)
@@ -70,6 +85,8 @@ def _solve_figures(title: str, opt: nm.NumericalOptions, n: int = 10_000) -> Non
     row(f"{title}: solved", f"{100 * frac:.2f} %", ">= 99.9 %", frac >= 0.999)
     row(f"{title}: batch of {n // 1000}k, targets/s", f"{n / dt / 1e3:.1f} k", ">= 50 k",
         n / dt >= 5e4)
+    cpu = cpu_rate(lambda: nm.solve(r, T, Q0, opt), n, repeat=1)
+    row(f"{title}: batch, targets per CPU second", f"{cpu / 1e3:.1f} k", ">= 50 k", cpu >= 5e4)
     ts = []
     for i in range(1000):
         t = time.perf_counter()
