@@ -1,0 +1,69 @@
+"""The dask scale-out: one task per block on a ``dask.distributed`` cluster.
+
+Each task carries its :class:`~._compute.Job` (robot, solver, orientations: a few kB), so
+a block whose worker dies is simply run again on another worker; the scheduler does that
+on its own (a task is given up only after ``distributed.scheduler.allowed-failures``
+worker deaths, 3 by default). Results come back as they finish and are put in place.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from ._compute import Job, Progress, solve_block
+from ._grid import ReachError
+
+__all__ = ["NO_TRIM", "local_cluster", "run_blocks"]
+
+
+def run_blocks(client: Any, job: Job, blocks: list[tuple[int, int]],
+               store: Callable[[int, Any], None], orientations: int,
+               progress: Progress | None) -> None:
+    """Run every block on ``client``'s cluster; ``store(i, result)`` as each arrives."""
+    try:
+        from distributed import as_completed
+    except ImportError as exc:  # pragma: no cover - the extra is missing
+        raise ReachError("a dask client was given but dask.distributed is not installed; "
+                         "pip install 'er-dvlp[dask]'") from exc
+    futures = []
+    index: dict[str, tuple[int, int]] = {}
+    for i, (s, e) in enumerate(blocks):
+        f = client.submit(solve_block, job, s, e, key=f"reach-{job.token}-{i}", pure=False)
+        futures.append(f)
+        index[f.key] = (i, e - s)
+    total = sum(n for _, n in index.values()) * orientations
+    done = 0
+    try:
+        for fut, out in as_completed(futures, with_results=True):
+            i, n = index[fut.key]
+            store(i, out)
+            fut.release()
+            done += n * orientations
+            if progress is not None:
+                progress(done, total)
+    finally:
+        client.cancel([f for f in futures if not f.done()])
+
+
+#: dask's nanny starts workers with ``MALLOC_TRIM_THRESHOLD_=65536``: that turns glibc's
+#: dynamic mmap threshold off, so every large numpy temporary is mapped and faulted in
+#: anew, and a block takes 2-3 times the CPU it takes in a plain process. Unset here.
+NO_TRIM = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+
+
+def local_cluster(n_workers: int = 2) -> Any:
+    """A ``distributed.LocalCluster`` of ``n_workers`` processes, 1 thread each, started
+    without dask's malloc trimming (see :data:`NO_TRIM`); use it with
+    ``distributed.Client(cluster)`` and close both when done."""
+    try:
+        import dask
+        from distributed import LocalCluster
+    except ImportError as exc:
+        raise ReachError("a local dask cluster needs dask.distributed: pip install "
+                         "'er-dvlp[dask]'") from exc
+    if n_workers < 1:
+        raise ReachError(f"a local cluster needs >= 1 worker, got {n_workers}")
+    with dask.config.set(NO_TRIM):
+        return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None)
