@@ -142,23 +142,14 @@ class Robot:
                             ("_dir", directions), ("_off", offsets), ("_pre", pre),
                             ("_posts", posts), ("_start", start)):
             object.__setattr__(self, name, value)
-        # the kernels' input (_pack_chain, plain numpy: no numba here) for joint values,
-        # and the same chain for motion values m (direction 1, offset 0, bias 0)
+        # the kernels' input (_pack_chain, plain numpy: no numba here)
         object.__setattr__(self, "_packed", _pack_chain(
             start, axes, rot, posts, directions, offsets, self._bias))  # type: ignore[attr-defined]
-        object.__setattr__(self, "_packed_m", _pack_chain(
-            start, axes, rot, posts, np.ones(n), np.zeros(n), np.zeros(n)))
         object.__setattr__(self, "_shape1", (n,))
         for name, k in (("_lower", 0), ("_upper", 1)):  # travel ranges, for the kernels
             lim = np.array([j.range[k] for j in self.joints], dtype=np.float64).reshape(n)
             lim.setflags(write=False)
             object.__setattr__(self, name, lim)
-        # plain data read by solver 17's single-target path
-        object.__setattr__(self, "_py_range", ([j.range[0] for j in self.joints],
-                                               [j.range[1] for j in self.joints]))
-        object.__setattr__(self, "_py_rotary", rot.tolist())
-        object.__setattr__(self, "_py_dob", (directions.tolist(), offsets.tolist(),
-                                             self._bias.tolist()))  # type: ignore[attr-defined]
 
     # --- joint data ---------------------------------------------------------------
     @property
@@ -261,30 +252,6 @@ class Robot:
         ``(..., 4, 4)`` and, if asked, the frame before each motion ``(..., dofs, 4, 4)``."""
         tip, before, _ = self._kernel(q, frames, False)
         return tip, before
-
-    def _run(self, m: Array, k: int, frames: bool = False) -> tuple[Array, Array | None]:
-        """The chain of the first ``k`` joints for MOTION values ``m (n, >=k)`` (``m_i =
-        theta_i + bias_i``, as solver 17's geometry reads it).
-
-        Returns the frames after joint k (``(n, 4, 4)``, constant part included) and, if
-        asked, the frame before each motion ``(n, k, 4, 4)``.
-        """
-        self._no_plugin()
-        M = np.ascontiguousarray(np.asarray(m, dtype=np.float64)[:, :k])
-        chain = self._packed_m[: k + 1]  # type: ignore[attr-defined]
-        ch = load("chain")
-        if not frames:
-            return ch.forward(chain, M), None  # type: ignore[attr-defined]
-        tip, before, _ = ch.frames_jacobian(chain, M, True, False)  # type: ignore[attr-defined]
-        return tip, before
-
-    def _py_cols(self, m: list[float]) -> list[list[float]]:
-        """Columns n, o, a, p (lists of 3 floats) of the frame after the first ``len(m)``
-        joints, for motion values ``m`` (read by solver 17's single-target path)."""
-        k = len(m)
-        F = load("chain").forward(self._packed_m[: k + 1],  # type: ignore[attr-defined]
-                                  np.array([m], dtype=np.float64))[0]
-        return F[:3].T.tolist()  # type: ignore[no-any-return]
 
     def forward(self, q: ArrayLike) -> Array:
         """Base -> TIP (flange) frame(s) ``(..., 4, 4)`` for joint values ``q (..., dofs)``

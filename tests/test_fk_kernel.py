@@ -167,21 +167,6 @@ def test_read_only_strided_and_integer_inputs():
     np.testing.assert_array_equal(r.forward(np.zeros(6, dtype=np.int32)), r.forward(np.zeros(6)))
 
 
-def test_motion_value_chain_of_solver_17_matches_the_forward_kinematics():
-    # Robot._run(m, k) takes MOTION values m = theta + bias: with all k joints it is
-    # the forward kinematics, and _py_cols gives the same frame's columns
-    r = er.load_robot(ROBOTS / "kr125_dh.toml")
-    Q = _joints(r, 5, seed=2)
-    m = r.theta(Q) + r._bias
-    tip, before = r._run(m, 6, frames=True)
-    np.testing.assert_allclose(tip, r.forward(Q), rtol=0, atol=1e-9)
-    np.testing.assert_allclose(before, r.link_frames(Q)[:, :6], rtol=0, atol=1e-9)
-    three, _ = r._run(m, 3)
-    np.testing.assert_allclose(three, r.link_frames(Q)[:, 3], rtol=0, atol=1e-9)
-    cols = np.array(r._py_cols(m[0, :3].tolist()))  # (4 columns, 3 rows)
-    np.testing.assert_allclose(cols.T, three[0, :3], rtol=0, atol=1e-9)
-
-
 # --- non-finite and non-numeric joints -------------------------------------------------
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
