@@ -146,10 +146,6 @@ class Robot:
         object.__setattr__(self, "_packed", _pack_chain(
             start, axes, rot, posts, directions, offsets, self._bias))  # type: ignore[attr-defined]
         object.__setattr__(self, "_shape1", (n,))
-        for name, k in (("_lower", 0), ("_upper", 1)):  # travel ranges, for the kernels
-            lim = np.array([j.range[k] for j in self.joints], dtype=np.float64).reshape(n)
-            lim.setflags(write=False)
-            object.__setattr__(self, name, lim)
 
     # --- joint data ---------------------------------------------------------------
     @property

@@ -358,15 +358,26 @@ def _solve_one(chain, T, q0, w, mask, lo, hi, tol_t, tol_r, size, iters, restart
     return ok, total, rt, rr
 
 
-@nb.njit(types.Tuple((_F2, _F2))(_RO2, _RO3, _RO2, _RO1, _RO1, _RO1, _RO1, types.float64,
-                                 types.float64, types.float64, types.int64, types.int64,
-                                 types.int64), cache=True)
-def solve(chain, T, q0, w, mask, lo, hi, tol_t, tol_r, size, iters, restarts, seed):
-    """Targets T ``(N, 4, 4)`` (base -> TIP) from starts q0 ``(N, dofs)``. Returns the
-    joints ``(N, dofs)`` and per target ``(converged 1/0, iterations, residual mm,
-    residual rad)`` ``(N, 4)``."""
+@nb.njit(types.Tuple((_F2, _F2))(_RO2, _RO3, _RO2, _RO1), cache=True)
+def solve(chain, T, q0, params):
+    """Targets T ``(N, 4, 4)`` (base -> TIP) from starts q0 ``(N, dofs)``; ``params`` is
+    one float64 vector (few arguments: each costs the call time): joint weights (dofs),
+    lower and upper travel limits (dofs each) [rad or mm], the mask (6), tol_trans [mm],
+    tol_rot [rad], size [mm], iterations, restarts, seed. Returns the joints ``(N, dofs)``
+    and per target ``(converged 1/0, iterations, residual mm, residual rad)`` ``(N, 4)``."""
     N = T.shape[0]
     n = q0.shape[1]
+    w = params[:n]
+    lo = params[n:2 * n]
+    hi = params[2 * n:3 * n]
+    mask = params[3 * n:3 * n + 6]
+    k0 = 3 * n + 6
+    tol_t = params[k0]
+    tol_r = params[k0 + 1]
+    size = params[k0 + 2]
+    iters = int(params[k0 + 3])
+    restarts = int(params[k0 + 4])
+    seed = int(params[k0 + 5])
     q_out = np.empty((N, n))
     stats = np.empty((N, 4))
     ws = (np.empty((3, 4)), np.empty((3, 4)), np.empty((6, n)), np.empty((6, n)),

@@ -134,7 +134,8 @@ def solve(robot: Robot, bTt: ArrayLike, q0: ArrayLike,
     if robot.kinematics == "plugin":
         raise KinematicsError(f"{robot.name}: solver {NUMBER} needs the robot's own forward "
                               "kinematics; a 'plugin' robot brings its inverse with it")
-    opt = options or NumericalOptions.from_robot(robot)
+    opt = options or robot.cached("numerical.options",
+                                  lambda: NumericalOptions.from_robot(robot))
     dofs = robot.dofs
     T = np.ascontiguousarray(bTt, dtype=np.float64)
     if T.ndim != 3 or T.shape[1:] != (4, 4):
@@ -147,23 +148,40 @@ def solve(robot: Robot, bTt: ArrayLike, q0: ArrayLike,
     if q_start.shape != (n, dofs):
         raise KinematicsError(f"{robot.name}: start joints must be ({dofs},) or ({n}, {dofs}), "
                               f"got {q_start.shape}")
-    q_start = np.ascontiguousarray(q_start)
-    w = np.ones(dofs) if opt.weights is None else np.asarray(opt.weights, float)
-    if w.shape != (dofs,):
-        raise KinematicsError(f"{robot.name}: {dofs} joint weights needed, got {w.size}")
-    mask = np.asarray(opt.mask, dtype=np.float64)
-    if mask.shape != (6,):
-        raise KinematicsError(f"mask needs 6 entries (x y z rx ry rz), got {mask.size}")
-    q, stats = load("numerical").solve(
-        robot._packed, T, q_start, w, mask, robot._lower, robot._upper,  # type: ignore[attr-defined]
-        float(opt.tol_trans), float(opt.tol_rot), _size(robot), int(opt.iterations),
-        int(opt.restarts), int(opt.seed))
+    q, stats = load("numerical").solve(robot._packed, T, np.ascontiguousarray(q_start),  # type: ignore[attr-defined]
+                                       _kernel_params(robot, opt))
     return NumericalResult(q, stats, opt.iterations, opt.restarts + 1)
 
 
+def _kernel_params(robot: Robot, opt: NumericalOptions) -> Array:
+    """The kernel's parameter vector for these options (checked once per robot and
+    options): weights, lower and upper travel limits [rad or mm], mask, tol_trans [mm],
+    tol_rot [rad], size [mm], iterations, restarts, seed."""
+    table = robot.cached("numerical.params", dict)
+    params = table.get(opt)
+    if params is None:
+        dofs = robot.dofs
+        w = np.ones(dofs) if opt.weights is None else np.asarray(opt.weights, float)
+        if w.shape != (dofs,):
+            raise KinematicsError(f"{robot.name}: {dofs} joint weights needed, got {w.size}")
+        mask = np.asarray(opt.mask, dtype=np.float64)
+        if mask.shape != (6,):
+            raise KinematicsError(f"mask needs 6 entries (x y z rx ry rz), got {mask.size}")
+        if not 0 <= opt.seed < 2**53:
+            raise KinematicsError(f"seed must be 0 .. 2**53 - 1, got {opt.seed}")
+        params = np.concatenate([w, robot.lower, robot.upper, mask, [
+            opt.tol_trans, opt.tol_rot, _size(robot), opt.iterations, opt.restarts,
+            opt.seed]]).astype(np.float64)
+        params.setflags(write=False)
+        table[opt] = params
+    return params  # type: ignore[no-any-return]
+
+
 def _message(res: NumericalResult) -> str:
-    return (f"{NUMBER}: {res.reasons[0]} after {int(res.iterations[0])} iterations, "
-            f"residual {res.residual_trans[0]:.2e} mm / {res.residual_rot[0] * DEG:.2e} deg")
+    """The message window's line for the first target."""
+    ok, its, t, r = res._stats[0].tolist()
+    return (f"{NUMBER}: {'converged' if ok else res.reasons[0]} after {int(its)} iterations, "
+            f"residual {t:.2e} mm / {r * DEG:.2e} deg")
 
 
 def inverse(bTt: Array) -> None:
