@@ -113,3 +113,10 @@ def test_bad_inputs_are_kinematics_errors():
         nm.solve(KR, T[None], np.zeros(5))
     with pytest.raises(er.KinematicsError, match="6 joint weights"):
         nm.solve(KR, T[None], np.zeros(6), nm.NumericalOptions(weights=(1.0,) * 5))
+
+
+def test_options_with_lists_give_the_answers_of_tuples():
+    T, Q0 = _targets(KR, 20, seed=15)
+    tup = nm.solve(KR, T, Q0, nm.NumericalOptions(weights=(1, 1, 1, 1, 1, 0.5), restarts=2))
+    lst = nm.solve(KR, T, Q0, nm.NumericalOptions(weights=[1, 1, 1, 1, 1, 0.5], restarts=2))
+    np.testing.assert_array_equal(lst.q, tup.q)

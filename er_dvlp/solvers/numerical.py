@@ -158,7 +158,10 @@ def _kernel_params(robot: Robot, opt: NumericalOptions) -> Array:
     options): weights, lower and upper travel limits [rad or mm], mask, tol_trans [mm],
     tol_rot [rad], size [mm], iterations, restarts, seed."""
     table = robot.cached("numerical.params", dict)
-    params = table.get(opt)
+    try:
+        params = table.get(opt)
+    except TypeError:  # options holding a list (unhashable): not cached
+        params = table = None
     if params is None:
         dofs = robot.dofs
         w = np.ones(dofs) if opt.weights is None else np.asarray(opt.weights, float)
@@ -173,7 +176,8 @@ def _kernel_params(robot: Robot, opt: NumericalOptions) -> Array:
             opt.tol_trans, opt.tol_rot, _size(robot), opt.iterations, opt.restarts,
             opt.seed]]).astype(np.float64)
         params.setflags(write=False)
-        table[opt] = params
+        if table is not None:
+            table[opt] = params
     return params  # type: ignore[no-any-return]
 
 
