@@ -18,8 +18,8 @@ Targets run one after another on one core: ``prange`` was measured on the 2-core
 (16.9 s instead of 10.3 s CPU to compile cold, no batch gain while other jobs load the
 cores, and a single target 7x slower for the thread wake-up), so it is not used.
 
-Note: numba's cache does not see edits of the chain helpers this module calls; after
-changing er_dvlp/_kernels/chain.py delete er_dvlp/_kernels/__pycache__/numerical.*.
+numba's cache does not see edits of the chain helpers this module calls; the loader
+(``er_dvlp._kernels.DEPENDS``) drops this module's cache when chain.py is newer.
 """
 
 from __future__ import annotations
