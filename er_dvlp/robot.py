@@ -1,4 +1,4 @@
-"""The robot model, its TOML loader and forward kinematics for the three descriptions.
+"""The robot model, its TOML loader and forward kinematics for every description.
 
 Units: the robot file is in mm and degrees; a :class:`Robot` holds mm and radians.
 Joint value q (what users and inverse kinematics see) and model value theta are
@@ -8,7 +8,8 @@ added on top of theta.
 
 Every description is reduced to one chain form: joint i contributes
 ``Motion_i(m_i) @ Post_i`` with ``m_i = theta_i + bias_i``, where ``Motion_i`` is a
-rotation or translation about x, y or z and ``Post_i`` is constant.
+rotation or translation about x, y or z and ``Post_i`` is constant; the chain starts
+at ``base @ pre`` (:func:`_pre_frame`: identity except for ``mdh`` and ``chain``).
 """
 
 from __future__ import annotations
@@ -26,10 +27,10 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import FrameError, KinematicsError, RobotFileError
 from .frames import RAD, rob_kin_rot, trans, xyzabc_to_frame
 
-__all__ = ["DHParams", "InverseSelection", "Joint", "Robot", "load_robot"]
+__all__ = ["DHParams", "DHTable", "InverseSelection", "Joint", "Robot", "load_robot"]
 
 Array = NDArray[np.float64]
-Kinematics = Literal["standard", "dh", "universal", "plugin"]
+Kinematics = Literal["standard", "dh", "mdh", "universal", "chain", "plugin"]
 MOTIONS = ("Rx", "Ry", "Rz", "Tx", "Ty", "Tz")
 STANDARD_MOTIONS = ("Rz", "Ry", "Ry", "Rz", "Ry", "Rz")
 STANDARD_KEYS = ("l1x", "l1y", "l1z", "l2x", "l2y", "l2z", "l3x", "l3y", "l3z", "l5z")
@@ -37,7 +38,11 @@ STANDARD_KEYS = ("l1x", "l1y", "l1z", "l2x", "l2y", "l2z", "l3x", "l3y", "l3z", 
 
 @dataclass(frozen=True)
 class DHParams:
-    """One row of ``inq_rob_dh_activ()``: theta and alfa in rad, d and a in mm."""
+    """One row of ``inq_rob_dh_activ()`` as written: theta and alfa in rad, d and a in mm.
+
+    In a ``dh`` table (standard) a and alfa lead from joint i to joint i+1; in an ``mdh``
+    table (Craig) row i holds a_{i-1} and alpha_{i-1}, which lead from joint i-1 to joint i.
+    """
 
     type: Literal["R", "T"]
     theta: float
@@ -50,14 +55,32 @@ class DHParams:
         return self.alfa
 
 
+class DHTable(tuple):  # type: ignore[type-arg]
+    """The rows of ``inq_rob_dh_activ()`` (a tuple of :class:`DHParams`) and
+    ``.convention``: ``"dh"`` (standard) or ``"mdh"`` (modified, Craig)."""
+
+    convention: str
+
+    def __new__(cls, rows: Sequence[DHParams], convention: str) -> DHTable:
+        t = super().__new__(cls, rows)
+        t.convention = convention
+        return t
+
+
 @dataclass(frozen=True)
 class Joint:
     """One axis of a robot.
 
-    ``motion`` is the chain motion ("Rx" .. "Tz"; a DH joint moves about/along z).
-    ``x, y, z`` are universal lengths [mm] (zero for DH), ``dh`` the DH row (None
-    otherwise). ``offset`` [rad or mm], ``direction`` +-1 and ``range`` (lo, hi)
-    [rad or mm, joint values] as in the robot file.
+    ``motion`` is the chain motion ("Rx" .. "Tz"; DH, MDH and chain joints move
+    about/along z). ``x, y, z`` are universal lengths [mm] (zero otherwise), ``dh`` the DH
+    or MDH row as written (None otherwise). ``offset`` [rad or mm], ``direction`` +-1 and
+    ``range`` (lo, hi) [rad or mm, joint values] as in the robot file.
+
+    A ``chain`` joint (the URDF model) has ``origin``, the 4x4 frame [mm] from the previous
+    joint's frame (the robot base for joint 1) to this joint's frame, fixed joints before it
+    folded in, and ``unit``, its axis (unit vector) in that frame. ``post`` is the constant
+    frame after the motion for the descriptions where it depends on the next row (``mdh``,
+    ``chain``); the loader and ``er_dvlp.formats`` fill it (``with_posts``).
     """
 
     motion: str
@@ -68,6 +91,9 @@ class Joint:
     offset: float = 0.0
     direction: int = 1
     range: tuple[float, float] = (-math.inf, math.inf)
+    origin: Array | None = field(default=None, compare=False)
+    unit: tuple[float, float, float] | None = None
+    post: Array | None = field(default=None, compare=False, repr=False)
 
     @property
     def rotary(self) -> bool:
@@ -130,8 +156,10 @@ class Robot:
                                                                        rtol=0, atol=0) else None
             steps.append((t, RT))
         object.__setattr__(self, "_steps", tuple(steps))
+        start = np.asarray(self.base, float) @ _pre_frame(self)
+        object.__setattr__(self, "_start", start)
         # the same steps as Python floats, for the single-vector path
-        object.__setattr__(self, "_py_base", np.asarray(self.base, float).tolist())
+        object.__setattr__(self, "_py_base", start.tolist())
         object.__setattr__(self, "_py_steps", tuple(
             (j.axis, j.rotary, None if t is None else tuple(t.tolist()),
              None if RT is None else tuple(tuple(r) for r in RT.tolist()))
@@ -276,7 +304,7 @@ class Robot:
         # so each step works on contiguous (3, n) blocks and the constant part is one
         # small matrix product.
         cols = np.empty((4, 3, n))
-        cols[:] = self.base[:3, :].T[:, :, None]
+        cols[:] = self._start[:3, :].T[:, :, None]  # type: ignore[attr-defined]
         before = np.empty((k, 4, 3, n)) if frames else None
         steps = self._steps  # type: ignore[attr-defined]
         axes = self._axis  # type: ignore[attr-defined]
@@ -364,16 +392,18 @@ class Robot:
         zs = np.array([j.z for j in self.joints])
         return xs, ys, zs
 
-    def dh_table(self) -> tuple[DHParams, ...]:
-        """The DH rows (``inq_rob_dh_activ()``)."""
-        if self.kinematics != "dh":
+    def dh_table(self) -> DHTable:
+        """The DH or MDH rows as written (``inq_rob_dh_activ()``), with ``.convention``
+        ``"dh"`` or ``"mdh"``."""
+        if self.kinematics not in ("dh", "mdh"):
             raise RobotFileError(
                 self.path or self.name, "kinematics",
-                f"the robot is described as {self.kinematics!r}, not 'dh'; "
-                "inq_rob_dh_activ() exists only for DH robots; read inq_achs_length() "
-                "and inq_achs_offsets1/2() instead",
+                f"the robot is described as {self.kinematics!r}, not 'dh' or 'mdh'; "
+                "inq_rob_dh_activ() exists only for DH and MDH robots; read "
+                "inq_achs_length() and inq_achs_offsets1/2() instead (universal), or "
+                "convert it (er-dvlp convert FILE --to dh)",
             )
-        return tuple(j.dh for j in self.joints)  # type: ignore[misc]
+        return DHTable([j.dh for j in self.joints], self.kinematics)  # type: ignore[misc]
 
     # --- construction -------------------------------------------------------------
     @classmethod
@@ -391,7 +421,20 @@ class Robot:
         return f"Robot({self.name!r}, kinematics={self.kinematics!r}, dofs={self.dofs})"
 
 
+def _pre_frame(robot: Robot) -> Array:
+    """The constant frame between bT0 and joint 1's motion: Rx(alpha_0) Tx(a_0) of an MDH
+    table's first row, origin_1 @ A_1 of a chain (A_1 turns z onto joint 1's axis),
+    identity for the other descriptions."""
+    if not robot.joints or robot.kinematics not in ("mdh", "chain"):
+        return np.eye(4)
+    from .formats._chain import pre_frame
+
+    return pre_frame(robot.kinematics, robot.joints[0])
+
+
 def _post_frame(j: Joint) -> Array:
+    if j.post is not None:  # mdh and chain: it depends on the next row
+        return np.array(j.post, dtype=np.float64)
     if j.dh is not None:
         d = j.dh
         rest = rob_kin_rot(0, d.alfa)
@@ -405,9 +448,17 @@ def _post_frame(j: Joint) -> Array:
 # --- loader ---------------------------------------------------------------------------
 
 
-def load_robot(path: str | Path) -> Robot:
-    """Read a robot file (TOML). Raises :class:`RobotFileError` naming file and field."""
+def load_robot(path: str | Path, **options: Any) -> Robot:
+    """Read a robot file: TOML, or by its suffix a URDF (``.urdf``; options ``base_link``,
+    ``tip_link``, see :func:`er_dvlp.formats.load_urdf`) or a ROS-Industrial OPW parameter
+    file (``.yaml``/``.yml``). Raises :class:`RobotFileError` naming file and field."""
     p = Path(path)
+    if p.suffix.lower() in (".urdf", ".yaml", ".yml"):
+        from .formats import load_file
+
+        return load_file(p, **options)
+    if options:
+        raise RobotFileError(p, None, f"options {sorted(options)} apply only to URDF files")
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -516,9 +567,10 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
     top.only(TOP_KEYS)
     name = top.string("name")
     kin = top.string("kinematics")
-    if kin not in ("standard", "dh", "universal", "plugin"):
+    if kin not in ("standard", "dh", "mdh", "universal", "chain", "plugin"):
         raise top.err("kinematics", f"unknown description {kin!r}; use 'standard', 'dh', "
-                      "'universal' (or 'plugin' for a forward kinematics from a plugin)")
+                      "'mdh', 'universal', 'chain' (or 'plugin' for a forward kinematics "
+                      "from a plugin)")
     description = top.string("description", "")
 
     inverse = None
@@ -578,9 +630,37 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
                       f"this one is {kin!r}")
 
     joints = []
+    fixed = np.eye(4)  # chain: fixed joints since the last moving one
     for i, table in enumerate(raw_joints):
         r = _Reader(where, f"joints[{i}]", table)
-        if kin == "standard":
+        unit = origin = None
+        if kin == "chain":
+            jt = r.string("type", "R")
+            if jt not in ("R", "T", "fixed"):
+                raise r.err("type", f"must be 'R' (rotation), 'T' (translation) or 'fixed', "
+                            f"got {jt!r}")
+            r.only(("type", "xyz", "rpy", "abc") if jt == "fixed"
+                   else ("type", "xyz", "rpy", "abc", "axis", *common))
+            if "rpy" in table and "abc" in table:
+                raise r.err("abc", "give rpy (URDF: R = Rz(y) Ry(p) Rx(r)) or abc "
+                            "(R = Rz(A) Ry(B) Rx(C)), not both")
+            xyz = r.vector("xyz", 3, (0.0, 0.0, 0.0))
+            abc = r.vector("abc", 3, (0.0, 0.0, 0.0))
+            if "rpy" in table:
+                abc = r.vector("rpy", 3)[::-1]
+            fixed = fixed @ xyzabc_to_frame(np.array([*xyz, *(np.array(abc) * RAD)]))
+            if jt == "fixed":
+                continue
+            u = np.array(r.vector("axis", 3, (0.0, 0.0, 1.0)))
+            if np.linalg.norm(u) < 1e-9:
+                raise r.err("axis", f"must be a non-zero vector, got {u.tolist()}")
+            unit = tuple((u / np.linalg.norm(u)).tolist())
+            origin, fixed = fixed, np.eye(4)
+            origin.setflags(write=False)
+            motion = "Rz" if jt == "R" else "Tz"
+            x = y = z = 0.0
+            dh = None
+        elif kin == "standard":
             r.only(common)
             motion = STANDARD_MOTIONS[i]
             x, y, z = lens[i]
@@ -593,7 +673,7 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
                             f"{', '.join(MOTIONS)}")
             x, y, z = r.number("x", 0.0), r.number("y", 0.0), r.number("z", 0.0)
             dh = None
-        elif kin == "dh":
+        elif kin in ("dh", "mdh"):
             r.only(("type", "theta", "d", "a", "alpha", *common))
             jt = r.string("type", "R")
             if jt not in ("R", "T"):
@@ -621,7 +701,13 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
             if lo_d > hi_d:
                 raise r.err("range", f"min {lo_d:g} is greater than max {hi_d:g}")
             lo, hi = lo_d * unit, hi_d * unit
-        joints.append(Joint(motion, x, y, z, dh, offset, direction, (lo, hi)))
+        joints.append(Joint(motion, x, y, z, dh, offset, direction, (lo, hi), origin, unit))
+    if kin == "chain" and not joints:
+        raise top.err("joints", "a chain needs at least one 'R' or 'T' joint")
+    if kin in ("mdh", "chain"):
+        from .formats._chain import with_posts
+
+        joints = list(with_posts(kin, joints, fixed))
 
     numerical: dict[str, Any] = {}
     num = top.sub("numerical")

@@ -1,0 +1,112 @@
+"""ROS-Industrial OPW parameter files (``opw_parameters_*.yaml``) -> a robot for solver 17.
+
+The file holds the seven parameters of Brandstötter, Angerer and Hofbaur's ortho-parallel
+arm with a spherical wrist, in metres, and per joint an offset (rad, or ``deg(x)`` /
+``rad(x)`` as rs-opw-kinematics writes them) and a sign correction (+-1)::
+
+    opw_kinematics_geometric_parameters: {a1: 0.025, a2: -0.035, b: 0.0,
+                                          c1: 0.400, c2: 0.315, c3: 0.365, c4: 0.080}
+    opw_kinematics_joint_offsets: [0.0, deg(-90.0), 0.0, 0.0, 0.0, 0.0]
+    opw_kinematics_joint_sign_corrections: [-1, 1, 1, -1, 1, -1]
+
+(also nested one level under a robot's name). The OPW zero (every model angle 0) is the arm
+pointing straight up; the model angle is ``theta_i = sign_i * q_i - offset_i``, which is
+EASY-ROB's ``theta = direction * q - offset``: so direction = sign correction and Robot
+Joint Offset = the OPW offset. The robot is the universal chain Rz Ry Ry : Rz Ry Rz with
+lengths (mm) ``(a1, b, c1)``, ``(0, 0, c2)``, ``(a2, 0, c3)``, and ``c4`` after axis 6.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+from ..errors import RobotFileError
+from ..robot import InverseSelection, Joint, Robot
+
+__all__ = ["OPW_KEYS", "load_opw_yaml", "opw_parameters"]
+
+OPW_KEYS = ("a1", "a2", "b", "c1", "c2", "c3", "c4")
+_GEOM = "opw_kinematics_geometric_parameters"
+_OFF = "opw_kinematics_joint_offsets"
+_SIGN = "opw_kinematics_joint_sign_corrections"
+_EXPR = re.compile(r"^\s*(deg|rad)\s*\(\s*([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)\s*\)\s*$")
+
+
+def _angle(p: Path, where: str, v: Any) -> float:
+    if isinstance(v, bool):
+        raise RobotFileError(p, where, f"must be an angle, got {v!r}")
+    if isinstance(v, int | float):
+        return float(v)
+    if isinstance(v, str):
+        m = _EXPR.match(v)
+        if m:
+            x = float(m.group(2))
+            return math.radians(x) if m.group(1) == "deg" else x
+    raise RobotFileError(p, where, f"must be a number (rad), deg(x) or rad(x), got {v!r}")
+
+
+def opw_parameters(path: str | Path) -> dict[str, Any]:
+    """The file's parameters: ``a1 .. c4`` [m], ``offsets`` [rad] and ``sign_corrections``."""
+    import yaml
+
+    p = Path(path)
+    try:
+        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RobotFileError(p, None, "no such file") from None
+    except (yaml.YAMLError, UnicodeDecodeError, OSError) as exc:
+        raise RobotFileError(p, None, f"not a readable YAML file: {exc}") from None
+    if isinstance(data, dict) and _GEOM not in data and len(data) == 1:
+        data = next(iter(data.values()))  # nested under the robot's name
+    if not isinstance(data, dict) or _GEOM not in data:
+        raise RobotFileError(p, _GEOM, "missing: an OPW parameter file has "
+                             f"{_GEOM} (a1 a2 b c1 c2 c3 c4, m), {_OFF} and {_SIGN}")
+    geom = data[_GEOM]
+    if not isinstance(geom, dict):
+        raise RobotFileError(p, _GEOM, "must be a mapping of a1 a2 b c1 c2 c3 c4")
+    out: dict[str, Any] = {}
+    for k in OPW_KEYS:
+        v = geom.get(k)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise RobotFileError(p, f"{_GEOM}.{k}", f"must be a number (m), got {v!r}")
+        out[k] = float(v)
+    unknown = sorted(set(geom) - set(OPW_KEYS))
+    if unknown:
+        raise RobotFileError(p, f"{_GEOM}.{unknown[0]}", f"unknown key; allowed: "
+                             f"{', '.join(OPW_KEYS)}")
+    for key, default in ((_OFF, [0.0] * 6), (_SIGN, [1] * 6)):
+        v = data.get(key, default)
+        if not isinstance(v, list) or len(v) != 6:
+            raise RobotFileError(p, key, f"must be a list of 6 values, got {v!r}")
+        if key == _OFF:
+            out["offsets"] = [_angle(p, f"{key}[{i}]", x) for i, x in enumerate(v)]
+        else:
+            if any(x not in (1, -1) or isinstance(x, bool) for x in v):
+                raise RobotFileError(p, key, f"each sign correction is 1 or -1, got {v}")
+            out["sign_corrections"] = [int(x) for x in v]
+    for k in OPW_KEYS:
+        if abs(out[k]) > 20.0:
+            raise RobotFileError(p, f"{_GEOM}.{k}", f"{out[k]:g} m: the lengths look like mm, "
+                                 "OPW parameter files are in metres")
+    return out
+
+
+def load_opw_yaml(path: str | Path, name: str | None = None) -> Robot:
+    """A universal robot [mm] for solver 17 (8 configurations) from an OPW parameter file."""
+    p = Path(path)
+    prm = opw_parameters(p)
+    mm = {k: 1000.0 * prm[k] for k in OPW_KEYS}
+    lengths = [(mm["a1"], mm["b"], mm["c1"]), (0.0, 0.0, mm["c2"]), (mm["a2"], 0.0, mm["c3"]),
+               (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, mm["c4"])]
+    joints = tuple(
+        Joint(motion, x, y, z, offset=off, direction=sign)
+        for motion, (x, y, z), off, sign in zip(
+            ("Rz", "Ry", "Ry", "Rz", "Ry", "Rz"), lengths, prm["offsets"],
+            prm["sign_corrections"], strict=True))
+    stem = p.stem.removeprefix("opw_parameters_")
+    return Robot(name=name or stem, kinematics="universal", joints=joints,
+                 inverse=InverseSelection(17, 0, 8), path=p.resolve(),
+                 description=f"from the OPW parameters {p.name}")

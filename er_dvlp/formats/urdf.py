@@ -1,0 +1,282 @@
+"""URDF import: a URDF file (m, rad) -> a ``chain`` :class:`~er_dvlp.robot.Robot` (mm, rad).
+
+Parsing goes through yourdfpy (``pip install 'er-dvlp[urdf]'``); the checks and the
+reduction to the chain form are ours. The chain runs from ``base_link`` (default: the
+tree's root) to ``tip_link`` (default: the leaf with the most moving joints on its path),
+the TIP is ``tip_link``'s frame, the tool is identity. Revolute and continuous joints are
+R, prismatic joints T; fixed joints fold into their neighbours; limits become travel
+ranges (continuous joints are unlimited). Refused with one :class:`RobotFileError` naming
+the file and the element: a malformed file, a loop (a link with two parents, or no root),
+a missing link, a mimic, floating or planar joint on the chain, a link offset above 20 m
+(the lengths look like mm). A visual mesh that is no STL file, or whose file cannot be
+found, is skipped with a :class:`RobotFileWarning` (ROS packages often ship .dae visuals);
+STL visuals become bodies, scaled from m to mm.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import RobotFileError
+from ..robot import InverseSelection, Joint, Robot
+from ._chain import with_posts
+
+__all__ = ["MAX_OFFSET_M", "RobotFileWarning", "load_urdf"]
+
+Array = NDArray[np.float64]
+#: A joint origin further than this [m] from its parent means the file is in mm.
+MAX_OFFSET_M = 20.0
+MOVING = {"revolute": "R", "continuous": "R", "prismatic": "T"}
+
+
+class RobotFileWarning(UserWarning):
+    """Something of a robot file was left out (e.g. a mesh that is no STL file)."""
+
+
+@dataclass(frozen=True)
+class _Step:
+    joint: Any          # the yourdfpy joint
+    origin: Array       # 4x4 [mm]
+
+
+def _yourdfpy() -> Any:
+    try:
+        import yourdfpy
+    except ImportError:  # pragma: no cover - the extra is part of the test install
+        raise RobotFileError("URDF", None, "reading URDF needs yourdfpy: "
+                             "pip install 'er-dvlp[urdf]'") from None
+    return yourdfpy
+
+
+def _parse(path: Path) -> Any:
+    ydp = _yourdfpy()
+    if not path.is_file():
+        raise RobotFileError(path, None, "no such file")
+    from lxml import etree
+
+    try:
+        root = etree.parse(str(path), etree.XMLParser(remove_blank_text=True)).getroot()
+    except (etree.XMLSyntaxError, OSError) as exc:
+        raise RobotFileError(path, None, f"not a valid XML file: {exc}") from None
+    if root.tag != "robot":
+        raise RobotFileError(path, f"<{root.tag}>", "a URDF file has a <robot> root element")
+    etree.strip_tags(root, etree.Comment)
+    try:
+        return ydp.URDF._parse_robot(xml_element=root)
+    except Exception as exc:  # yourdfpy raises bare KeyError/AttributeError on bad XML
+        raise RobotFileError(path, None, f"not a valid URDF: {type(exc).__name__} {exc}"
+                             ) from None
+
+
+def _tree(path: Path, model: Any) -> tuple[dict[str, Any], str]:
+    """``parent joint per child link`` and the root link, after the tree checks."""
+    links = {lk.name for lk in model.links}
+    parent: dict[str, Any] = {}
+    for j in model.joints:
+        for role, name in (("parent", j.parent), ("child", j.child)):
+            if name not in links:
+                raise RobotFileError(path, f"joint {j.name!r}", f"its {role} link {name!r} "
+                                     f"is not defined: add <link name=\"{name}\"/>")
+        if j.child in parent:
+            raise RobotFileError(path, f"link {j.child!r}", f"is the child of joints "
+                                 f"{parent[j.child].name!r} and {j.name!r}: a URDF is a tree, "
+                                 "closed loops cannot be described")
+        parent[j.child] = j
+    roots = [lk.name for lk in model.links if lk.name not in parent]
+    if not roots:
+        raise RobotFileError(path, "joints", "every link has a parent: the joints make a "
+                             "loop, and a URDF is a tree")
+    # a cycle that does not reach a root
+    for lk in model.links:
+        seen, cur = set(), lk.name
+        while cur in parent:
+            if cur in seen:
+                raise RobotFileError(path, f"link {cur!r}", "lies on a loop of joints: a "
+                                     "URDF is a tree")
+            seen.add(cur)
+            cur = parent[cur].parent
+    return parent, roots[0] if len(roots) == 1 else ""
+
+
+def _path_to(parent: dict[str, Any], base: str, tip: str) -> list[Any] | None:
+    out = []
+    cur = tip
+    while cur != base:
+        if cur not in parent:
+            return None
+        out.append(parent[cur])
+        cur = parent[cur].parent
+    return out[::-1]
+
+
+def _default_tip(path: Path, model: Any, parent: dict[str, Any], base: str) -> str:
+    children = {j.parent for j in model.joints}
+    best: list[tuple[int, str]] = []
+    for lk in model.links:
+        if lk.name in children:
+            continue
+        chain = _path_to(parent, base, lk.name)
+        if chain is not None:
+            best.append((sum(j.type in MOVING for j in chain), lk.name))
+    best.sort(reverse=True)
+    if not best:
+        raise RobotFileError(path, f"link {base!r}", "has no chain of joints below it")
+    if len(best) > 1 and best[0][0] == best[1][0]:
+        raise RobotFileError(path, None, f"the tip is ambiguous: {best[0][1]!r} and "
+                             f"{best[1][1]!r} end chains of {best[0][0]} moving joints; "
+                             "give tip_link=...")
+    return best[0][1]
+
+
+def load_urdf(path: str | Path, base_link: str | None = None, tip_link: str | None = None,
+              name: str | None = None) -> Robot:
+    """A ``chain`` robot [mm] from the URDF ``path``, ``base_link`` -> ``tip_link``.
+
+    Solver 17 is selected when the chain is an ortho-parallel arm with a spherical wrist
+    (8 configurations), 19 when it is an RRTR SCARA (2), else 14 (numerical).
+    """
+    p = Path(path)
+    model = _parse(p)
+    link_names = {lk.name for lk in model.links}
+    parent, root = _tree(p, model)
+    for role, lk in (("base_link", base_link), ("tip_link", tip_link)):
+        if lk is not None and lk not in link_names:
+            raise RobotFileError(p, role, f"no link named {lk!r}; the links are "
+                                 f"{', '.join(sorted(link_names))}")
+    if base_link is None:
+        if not root:
+            roots = sorted(lk for lk in link_names if lk not in parent)
+            raise RobotFileError(p, None, f"several root links ({', '.join(roots)}); "
+                                 "give base_link=...")
+        base_link = root
+    if tip_link is None:
+        tip_link = _default_tip(p, model, parent, base_link)
+    chain = _path_to(parent, base_link, tip_link)
+    if chain is None:
+        raise RobotFileError(p, "tip_link", f"link {tip_link!r} does not hang below "
+                             f"{base_link!r}")
+    joints, fixed, placed = _reduce(p, chain)
+    if not joints:
+        raise RobotFileError(p, None, f"no moving joint between {base_link!r} and "
+                             f"{tip_link!r}")
+    robot = Robot(name=name or model.name or p.stem, kinematics="chain",
+                  joints=with_posts("chain", joints, fixed), path=p.resolve(),
+                  description=f"from {p.name}: {base_link} -> {tip_link}")
+    bodies = _bodies(p, model, robot, placed, base_link)
+    return robot.replace(bodies=bodies, inverse=_detect(robot))
+
+
+def _reduce(p: Path, chain: list[Any]) -> tuple[list[Joint], Array, list[tuple[str, int, Array]]]:
+    """Moving joints of the chain (origins in mm, fixed joints folded), the fixed frame
+    after the last one, and each link on the chain with its axis and its frame relative
+    to that axis' link frame."""
+    joints: list[Joint] = []
+    fixed = np.eye(4)
+    placed: list[tuple[str, int, Array]] = []
+    for j in chain:
+        T = np.eye(4) if j.origin is None else np.array(j.origin, dtype=np.float64)
+        dist = float(np.linalg.norm(T[:3, 3]))
+        if dist > MAX_OFFSET_M:
+            raise RobotFileError(p, f"joint {j.name!r}", f"its origin lies {dist:g} m from "
+                                 f"its parent (> {MAX_OFFSET_M:g} m): the lengths look like "
+                                 "mm, URDF lengths are metres")
+        T[:3, 3] *= 1000.0
+        if j.mimic is not None:
+            raise RobotFileError(p, f"joint {j.name!r}", f"is a mimic joint (of "
+                                 f"{j.mimic.joint!r}): a coupled axis has no place in a "
+                                 "serial chain; make it fixed or describe the robot as a "
+                                 "plugin")
+        if j.type == "fixed":
+            fixed = fixed @ T
+            placed.append((j.child, len(joints), fixed.copy()))
+            continue
+        if j.type not in MOVING:
+            raise RobotFileError(p, f"joint {j.name!r}", f"type {j.type!r} is not supported "
+                                 "on a serial chain; use revolute, continuous, prismatic or "
+                                 "fixed")
+        axis = np.array([1.0, 0.0, 0.0] if j.axis is None else j.axis, dtype=np.float64)
+        if not np.linalg.norm(axis) > 1e-12:
+            raise RobotFileError(p, f"joint {j.name!r}", "its <axis xyz> is the zero vector")
+        unit = tuple((axis / np.linalg.norm(axis)).tolist())
+        kind = MOVING[j.type]
+        scale = 1.0 if kind == "R" else 1000.0
+        lo, hi = -math.inf, math.inf
+        lim = j.limit
+        if j.type != "continuous" and lim is not None:
+            if lim.lower is not None and lim.upper is not None and lim.lower > lim.upper:
+                raise RobotFileError(p, f"joint {j.name!r}", f"<limit> lower {lim.lower} is "
+                                     f"above upper {lim.upper}")
+            lo = -math.inf if lim.lower is None else lim.lower * scale
+            hi = math.inf if lim.upper is None else lim.upper * scale
+        origin = fixed @ T
+        origin.setflags(write=False)
+        joints.append(Joint(f"{kind}z", range=(lo, hi), origin=origin, unit=unit))  # type: ignore[arg-type]
+        fixed = np.eye(4)
+        placed.append((j.child, len(joints), fixed.copy()))
+    return joints, fixed, placed
+
+
+def _bodies(p: Path, model: Any, robot: Robot, placed: list[tuple[str, int, Array]],
+            base_link: str) -> tuple[Any, ...]:
+    """STL visuals of the links on the chain as bodies (scaled to mm)."""
+    from ..bodies import Body
+    from ._chain import align
+
+    ydp = _yourdfpy()
+    links = {lk.name: lk for lk in model.links}
+    # frame after joint k relative to link k's own frame: inv(origin_{k+1} @ A_{k+1}) or
+    # inv(tip) for the last; the foot (k = 0) sits at the base frame (identity here)
+    n = robot.dofs
+    after = [np.eye(4)]
+    for k in range(1, n + 1):
+        j = robot.joints[k - 1]
+        assert j.unit is not None and j.post is not None
+        after.append(np.linalg.inv(align(j.unit) @ np.asarray(j.post)))
+    out = []
+    for link, k, F in [(base_link, 0, np.eye(4)), *placed]:
+        for vi, vis in enumerate(links[link].visuals):
+            mesh = vis.geometry.mesh if vis.geometry is not None else None
+            if mesh is None:
+                continue
+            where = f"link {link!r} visual {vi}: {mesh.filename}"
+            if not mesh.filename.lower().endswith(".stl"):
+                warnings.warn(f"{p}: {where}: not an STL file, the visual is left out "
+                              "(convert it to STL to see it)", RobotFileWarning, stacklevel=3)
+                continue
+            found = Path(ydp.filename_handler_magic(mesh.filename, dir=str(p.parent)))
+            if not found.is_file():
+                warnings.warn(f"{p}: {where}: file not found, the visual is left out",
+                              RobotFileWarning, stacklevel=3)
+                continue
+            V = np.eye(4) if vis.origin is None else np.array(vis.origin, dtype=np.float64)
+            V[:3, 3] *= 1000.0
+            s = np.ones(3) if mesh.scale is None else np.broadcast_to(
+                np.asarray(mesh.scale, dtype=np.float64), (3,))
+            S = np.diag([*(1000.0 * s), 1.0])  # STL in m -> mm
+            offset = after[k] @ F @ V @ S
+            name = f"{link}" if len(links[link].visuals) == 1 else f"{link}_{vi}"
+            out.append(Body(name, found.resolve(), k, offset))
+    return tuple(out)
+
+
+def _detect(robot: Robot) -> InverseSelection:
+    from ..errors import KinematicsError
+    from ..solvers import opw, scara
+
+    try:
+        opw.geometry(robot)
+        return InverseSelection(17, 0, 8)
+    except KinematicsError:
+        pass
+    try:
+        scara.geometry(robot)
+        return InverseSelection(19, 0, 2)
+    except KinematicsError:
+        return InverseSelection(14, 0, 1)
