@@ -35,7 +35,7 @@ __all__ = ["main"]
 
 #: Modules that add their own sub-commands: each has ``add_commands(sub)``, which adds
 #: parsers to the ``sub`` action and sets ``func`` (``args -> exit code``) on each.
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("er_dvlp.formats._cli",)
 
 # --- commands ------------------------------------------------------------------------
 

@@ -6,7 +6,7 @@ between the descriptions (``er-dvlp convert``).
 | :func:`load_urdf` | a URDF file (m, rad) -> a ``chain`` robot (mm, rad) |
 | :func:`write_urdf` / :func:`to_urdf` | any robot -> a URDF file / text |
 | :func:`load_opw_yaml` | ``opw_parameters_*.yaml`` -> a ``universal`` robot for solver 17 |
-| :func:`convert` | a robot in another description, checked by FK, or :class:`ConversionError` |
+| :func:`convert_robot` | a robot in another description, checked by FK, or :class:`ConversionError` |
 | :func:`to_toml` | a robot as robot-file text |
 
 :func:`load_file` picks the reader by the suffix (``er_dvlp.load_robot`` uses it).
@@ -19,11 +19,11 @@ from typing import Any
 
 from ..errors import RobotFileError
 
-__all__ = ["ConversionError", "RobotFileWarning", "convert", "load_file", "load_opw_yaml",
+__all__ = ["ConversionError", "RobotFileWarning", "convert_robot", "load_file", "load_opw_yaml",
            "load_urdf", "to_toml", "to_urdf", "write_urdf"]
 
 _HOME = {"load_urdf": "urdf", "RobotFileWarning": "urdf", "load_opw_yaml": "opw_yaml",
-         "write_urdf": "_urdf_write", "to_urdf": "_urdf_write", "convert": "convert",
+         "write_urdf": "_urdf_write", "to_urdf": "_urdf_write",
          "ConversionError": "convert", "to_toml": "_toml_write"}
 
 
@@ -33,6 +33,13 @@ def __getattr__(name: str) -> Any:  # lazy: er_dvlp.robot imports this package's
 
         return getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def convert_robot(robot: Any, to: str) -> Any:
+    """The robot in another description (:func:`er_dvlp.formats.convert.convert`)."""
+    from .convert import convert as _convert
+
+    return _convert(robot, to)
 
 
 def load_file(path: str | Path, **options: Any) -> Any:

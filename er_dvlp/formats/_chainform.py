@@ -32,8 +32,8 @@ class ChainForm:
     frame (the world for joint 1, base included) to this joint's frame, in which it moves
     about / along ``axes[i]`` (a coordinate axis, +-1 times e_x, e_y or e_z: the joint
     direction is folded in, so the motion value is the joint value q); ``tip`` from the last
-    joint's frame to the TIP. ``links[i]`` is the frame after joint i of the description
-    relative to the joint's own frame (``Post_i``), for placing bodies."""
+    joint's frame to the TIP. ``posts[i]`` is the frame after joint i of the description
+    relative to the joint's own moved frame (``Post_i``), for placing bodies."""
 
     origins: tuple[Array, ...]
     axes: tuple[Array, ...]
@@ -42,9 +42,12 @@ class ChainForm:
     posts: tuple[Array, ...]
 
 
-def chain_form(robot: Robot) -> ChainForm:
+def chain_form(robot: Robot, fold_joint: bool = True) -> ChainForm:
     """Joint frames with the constant part of every motion (table theta/d, offset) folded
-    in, so that joint i's frame moves by its joint value q_i about/along ``axes[i]``."""
+    in, so that joint i's frame moves by its joint value q_i about/along ``axes[i]``.
+
+    With ``fold_joint=False`` only the table's theta/d is folded in: joint i's frame moves
+    by its model value ``theta_i = direction * q_i - offset_i`` about/along ``+e``."""
     if robot.kinematics == "plugin":
         raise KinematicsError(f"{robot.name}: a 'plugin' robot's forward kinematics is the "
                               "plugin's own; it has no description to convert")
@@ -53,9 +56,10 @@ def chain_form(robot: Robot) -> ChainForm:
     origins, axes, posts = [], [], []
     for j, b in zip(robot.joints, bias, strict=True):
         # m = direction * q - offset + bias: the constant part joins the origin
-        origins.append(prev @ motion_frame(j.motion, float(b) - j.offset))
+        const = float(b) - j.offset if fold_joint else float(b)
+        origins.append(prev @ motion_frame(j.motion, const))
         e = np.zeros(3)
-        e[j.axis] = float(j.direction)
+        e[j.axis] = float(j.direction) if fold_joint else 1.0
         axes.append(e)
         prev = _post_frame(j)
         posts.append(prev)
