@@ -6,7 +6,7 @@ between the descriptions (``er-dvlp convert``).
 | :func:`load_urdf` | a URDF file (m, rad) -> a ``chain`` robot (mm, rad) |
 | :func:`write_urdf` / :func:`to_urdf` | any robot -> a URDF file / text |
 | :func:`load_opw_yaml` | ``opw_parameters_*.yaml`` -> a ``universal`` robot for solver 17 |
-| :func:`convert_robot` | a robot in another description, checked by FK, or :class:`ConversionError` |
+| :func:`convert_robot` | the robot in another description (FK-checked), or an error |
 | :func:`to_toml` | a robot as robot-file text |
 
 :func:`load_file` picks the reader by the suffix (``er_dvlp.load_robot`` uses it).
