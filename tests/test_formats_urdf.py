@@ -1,0 +1,261 @@
+"""URDF import and export (through yourdfpy), and the refusal of bad URDF files."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import er_dvlp as er
+from er_dvlp.cli import main
+from er_dvlp.errors import RobotFileError
+from er_dvlp.formats import RobotFileWarning, load_urdf, write_urdf
+
+yourdfpy = pytest.importorskip("yourdfpy")
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data"
+SHIPPED = sorted((ROOT / "tutorial" / "robots").glob("*.toml"))
+ARMS = [("abb_irb2400.urdf", "tool0", 17), ("ur5e.urdf", "tool0", 14),
+        ("epson_ls6.urdf", "flange", 19)]
+
+
+def _joint_vectors(r: er.Robot, n: int, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    lo = np.where(np.isfinite(r.lower), r.lower, -math.pi)
+    hi = np.where(np.isfinite(r.upper), r.upper, math.pi)
+    return rng.uniform(lo, hi, (n, r.dofs))
+
+
+def _urdf_fk(u, r: er.Robot, q: np.ndarray, tip: str, base: str = "base_link") -> np.ndarray:
+    u.update_cfg(np.where(r.rotary, q, q / 1000.0))  # URDF: rad and m
+    T = np.array(u.get_transform(tip, base), dtype=float)
+    T[:3, 3] *= 1000.0
+    return T
+
+
+@pytest.mark.parametrize("name,tip,number", ARMS)
+def test_shipped_urdf_arms_match_yourdfpys_own_fk(name, tip, number):
+    path = DATA / name
+    r = er.load_robot(path)
+    assert r.kinematics == "chain" and r.inverse is not None and r.inverse.number == number
+    u = yourdfpy.URDF.load(str(path), load_meshes=False)
+    for q in _joint_vectors(r, 25):
+        assert np.abs(_urdf_fk(u, r, q, tip) - r.forward(q)).max() < 1e-9
+
+
+def test_import_gives_mm_limits_and_unlimited_continuous_joints():
+    r = er.load_robot(DATA / "ur5e.urdf")
+    assert r.upper[0] == pytest.approx(2 * math.pi) and r.lower[2] == pytest.approx(-math.pi)
+    assert math.isinf(r.upper[5]) and math.isinf(r.lower[5])  # continuous
+    s = er.load_robot(DATA / "epson_ls6.urdf")
+    assert s.rotary.tolist() == [True, True, False, True]
+    assert (s.lower[2], s.upper[2]) == pytest.approx((0.0, 200.0))  # mm
+    np.testing.assert_allclose(s.forward(np.zeros(4))[:3, 3], [600.0, 0.0, 134.0], atol=1e-9)
+
+
+def test_base_and_tip_links_choose_the_chain():
+    r = load_urdf(DATA / "abb_irb2400.urdf", base_link="link_1", tip_link="link_6")
+    full = load_urdf(DATA / "abb_irb2400.urdf")
+    assert r.dofs == 5 and full.dofs == 6
+    q = np.radians([10, 20, 30, 40, 50])
+    F = full.link_frames(np.r_[0.0, q])
+    # link_1 is the base frame at q1 = 0; link_6 is 85 mm before the flange
+    flange = r.forward(q) @ er.trans(85.0, 0, 0)
+    np.testing.assert_allclose(flange[:3, 3], full.forward(np.r_[0.0, q])[:3, 3], atol=1e-9)
+    assert F.shape == (8, 4, 4)
+    with pytest.raises(RobotFileError, match="no link named 'nope'"):
+        load_urdf(DATA / "abb_irb2400.urdf", tip_link="nope")
+
+
+def test_solver_17_solves_the_imported_opw_urdf():
+    r = er.load_robot(DATA / "abb_irb2400.urdf")
+    host = er.Host(r)
+    for q in _joint_vectors(r, 10, seed=3):
+        res = host.inverse(r.forward(q))
+        ok = res.warnings == er.WARN_OK
+        assert ok.any()
+        for qs in res.q[ok]:
+            assert np.abs(r.forward(qs) - r.forward(q)).max() < 1e-6
+        d = np.abs(np.remainder(res.q[ok] - q + math.pi, 2 * math.pi) - math.pi)
+        assert np.min(d.max(axis=1)) < 1e-6  # q itself (up to 2 pi) is among them
+
+
+def test_solver_19_solves_the_imported_scara_urdf():
+    r = er.load_robot(DATA / "epson_ls6.urdf")
+    host = er.Host(r)
+    for q in _joint_vectors(r, 10, seed=4):
+        res = host.inverse(r.forward(q))
+        ok = res.warnings == er.WARN_OK
+        assert ok.any()
+        for qs in res.q[ok]:
+            assert np.abs(r.forward(qs) - r.forward(q)).max() < 1e-6
+
+
+@pytest.mark.parametrize("path", SHIPPED + [DATA / a for a, _, _ in ARMS], ids=lambda p: p.name)
+def test_export_loads_in_yourdfpy_with_the_same_fk(path, tmp_path):
+    r = er.load_robot(path)
+    if r.kinematics == "plugin":
+        pytest.skip("a plugin robot has no description")
+    out = write_urdf(r, tmp_path / "robot.urdf")
+    u = yourdfpy.URDF.load(str(out), load_meshes=False)
+    back = load_urdf(out)
+    for q in _joint_vectors(r, 20):
+        T = r.forward(q)
+        assert np.abs(_urdf_fk(u, r, q, "tip") - T).max() < 1e-9
+        assert np.abs(back.forward(q) - T).max() < 1e-9
+    np.testing.assert_allclose(back.lower, np.where(np.isfinite(r.lower), r.lower, back.lower))
+    if not np.array_equal(r.tool, np.eye(4)):
+        tcp = np.array(u.get_transform("tcp", "tip"))
+        tcp[:3, 3] *= 1000
+        np.testing.assert_allclose(tcp, r.tool, atol=1e-12)
+
+
+def test_export_bodies_are_mesh_references_that_import_back_in_place(tmp_path):
+    r = er.load_robot(ROOT / "tutorial" / "robots" / "kr125_dh.toml")
+    assert r.bodies
+    out = write_urdf(r, tmp_path / "kr125.urdf")
+    text = out.read_text()
+    assert 'scale="0.001 0.001 0.001"' in text and "kr125_forearm.stl" in text
+    back = load_urdf(out)
+    assert len(back.bodies) == len(r.bodies)
+    from er_dvlp.bodies import body_triangles
+
+    q = np.radians([10, -20, 30, 40, 50, 60])
+    for a, b in zip(r.bodies, back.bodies, strict=True):
+        np.testing.assert_allclose(body_triangles(back, b, q), body_triangles(r, a, q),
+                                   atol=1e-8)
+
+
+# --- bad files -------------------------------------------------------------------------
+
+HEAD = '<?xml version="1.0"?>\n<robot name="bad">\n'
+
+
+def _joint(name, parent, child, xyz="0 0 0.1", kind="revolute", extra=""):
+    lim = '<limit lower="-1" upper="1" effort="0" velocity="1"/>' if kind != "fixed" else ""
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+            f'<child link="{child}"/><origin xyz="{xyz}"/><axis xyz="0 0 1"/>{lim}{extra}'
+            "</joint>\n")
+
+
+def _write(tmp_path, links, joints, name="bad.urdf"):
+    p = tmp_path / name
+    p.write_text(HEAD + "".join(f'<link name="{lk}"/>\n' for lk in links) + joints
+                 + "</robot>\n")
+    return p
+
+
+BAD = {
+    "loop": (["a", "b", "c"], _joint("j1", "a", "b") + _joint("j2", "b", "c")
+             + _joint("j3", "c", "b"), "link 'b'", "closed loops"),
+    "cycle": (["a", "b"], _joint("j1", "a", "b") + _joint("j2", "b", "a"), "joints",
+              "loop"),
+    "missing link": (["a", "b"], _joint("j1", "a", "b") + _joint("j2", "b", "c"),
+                     "joint 'j2'", "link 'c' is not defined"),
+    "mimic": (["a", "b", "c"], _joint("j1", "a", "b")
+              + _joint("j2", "b", "c", extra='<mimic joint="j1"/>'), "joint 'j2'",
+              "mimic joint"),
+    "mm units": (["a", "b", "c"], _joint("j1", "a", "b", xyz="0 0 400")
+                 + _joint("j2", "b", "c", xyz="0 25 0"), "joint 'j1'", "look like mm"),
+    "floating": (["a", "b"], _joint("j1", "a", "b", kind="floating"), "joint 'j1'",
+                 "not supported"),
+    "not xml": (None, None, None, "not a valid XML"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_urdf_gives_one_clear_error_and_exit_2(case, tmp_path, capsys):
+    links, joints, element, text = BAD[case]
+    if links is None:
+        p = tmp_path / "bad.urdf"
+        p.write_text("<robot name='x'><link name='a'>")
+    else:
+        p = _write(tmp_path, links, joints)
+    with pytest.raises(RobotFileError) as exc:
+        er.load_robot(p)
+    msg = str(exc.value)
+    assert str(p) in msg and text in msg
+    if element:
+        assert element in msg
+    assert main(["fk", str(p), "--q", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err and text in err
+
+
+def test_a_non_stl_mesh_is_left_out_with_a_warning_and_stl_meshes_become_bodies(tmp_path):
+    from er_dvlp.bodies import body_triangles, save_mesh
+
+    tri = np.array([[[0, 0, 0], [100, 0, 0], [0, 100, 0]]], float)  # mm
+    save_mesh(tmp_path / "part.stl", tri)
+    (tmp_path / "part.dae").write_text("<COLLADA/>")
+    vis = ('<visual><origin xyz="0.01 0 0"/><geometry><mesh filename="{}" '
+           'scale="0.001 0.001 0.001"/></geometry></visual>')
+    p = tmp_path / "m.urdf"
+    p.write_text(HEAD + '<link name="a"/>\n<link name="b">' + vis.format("part.stl")
+                 + vis.format("package://pkg/part.dae") + "</link>\n"
+                 + _joint("j1", "a", "b") + "</robot>\n")
+    with pytest.warns(RobotFileWarning, match=r"link 'b' visual 1: package://pkg/part.dae: "
+                      "not an STL file"):
+        r = er.load_robot(p)
+    assert len(r.bodies) == 1 and r.bodies[0].axis == 1
+    # the triangle sits 10 mm along x of link b, whose frame is 100 mm up and turns by q
+    t = body_triangles(r, r.bodies[0], np.array([math.pi / 2]))
+    np.testing.assert_allclose(t[0, 0], [0.0, 10.0, 100.0], atol=1e-9)
+    np.testing.assert_allclose(t[0, 1], [0.0, 110.0, 100.0], atol=1e-9)
+
+
+def test_convert_command_writes_urdf_and_reads_it_back(tmp_path):
+    out = tmp_path / "ls6.toml"
+    assert main(["convert", str(DATA / "epson_ls6.urdf"), "--to", "universal", "-o",
+                 str(out)]) == 0
+    u, s = er.load_robot(out), er.load_robot(DATA / "epson_ls6.urdf")
+    for q in _joint_vectors(s, 10):
+        assert np.abs(u.forward(q) - s.forward(q)).max() < 1e-9
+    assert main(["convert", str(out), "--to", "urdf", "-o", str(tmp_path / "b.urdf")]) == 0
+    assert load_urdf(tmp_path / "b.urdf").inverse.number == 19
+
+
+# --- an optional package that ships URDF files of arms ---------------------------------
+
+@pytest.mark.skipif(importlib.util.find_spec("pybullet_data") is None
+                    or importlib.util.find_spec("pybullet") is None,
+                    reason="pybullet (which ships URDFs of arms in pybullet_data) not installed")
+@pytest.mark.parametrize("rel,tip", [("kuka_iiwa/model.urdf", "lbr_iiwa_link_7"),
+                                     ("franka_panda/panda.urdf", "panda_link8"),
+                                     ("xarm/xarm6_robot.urdf", "link6")])
+def test_arms_shipped_by_pybullet_match_its_own_fk(rel, tip):
+    import pybullet
+    import pybullet_data
+
+    path = Path(pybullet_data.getDataPath()) / rel
+    if not path.is_file():
+        pytest.skip(f"{rel} not shipped by this pybullet")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RobotFileWarning)  # their meshes are .obj/.dae
+        r = load_urdf(path, tip_link=tip)
+    cid = pybullet.connect(pybullet.DIRECT)
+    try:
+        body = pybullet.loadURDF(str(path), useFixedBase=True, physicsClientId=cid)
+        names = {pybullet.getJointInfo(body, i, physicsClientId=cid)[12].decode(): i
+                 for i in range(pybullet.getNumJoints(body, physicsClientId=cid))}
+        moving = [i for i in range(pybullet.getNumJoints(body, physicsClientId=cid))
+                  if pybullet.getJointInfo(body, i, physicsClientId=cid)[2] != 4][:r.dofs]
+        for q in _joint_vectors(r, 5):
+            for i, v in zip(moving, q, strict=True):
+                pybullet.resetJointState(body, i, v, physicsClientId=cid)
+            st = pybullet.getLinkState(body, names[tip], computeForwardKinematics=True,
+                                       physicsClientId=cid)
+            pos = np.array(st[4]) * 1000.0
+            R = np.array(pybullet.getMatrixFromQuaternion(st[5])).reshape(3, 3)
+            T = r.forward(q)
+            base = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
+            assert np.allclose(base[0], 0) and np.allclose(base[1], [0, 0, 0, 1])
+            assert np.abs(T[:3, 3] - pos).max() < 1e-4  # pybullet keeps float32 frames
+            assert np.abs(T[:3, :3] - R).max() < 1e-6
+    finally:
+        pybullet.disconnect(cid)
