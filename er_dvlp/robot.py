@@ -633,7 +633,7 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
     fixed = np.eye(4)  # chain: fixed joints since the last moving one
     for i, table in enumerate(raw_joints):
         r = _Reader(where, f"joints[{i}]", table)
-        unit = origin = None
+        axis_u = origin = None
         if kin == "chain":
             jt = r.string("type", "R")
             if jt not in ("R", "T", "fixed"):
@@ -654,7 +654,7 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
             u = np.array(r.vector("axis", 3, (0.0, 0.0, 1.0)))
             if np.linalg.norm(u) < 1e-9:
                 raise r.err("axis", f"must be a non-zero vector, got {u.tolist()}")
-            unit = tuple((u / np.linalg.norm(u)).tolist())
+            axis_u = tuple((u / np.linalg.norm(u)).tolist())
             origin, fixed = fixed, np.eye(4)
             origin.setflags(write=False)
             motion = "Rz" if jt == "R" else "Tz"
@@ -701,7 +701,8 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
             if lo_d > hi_d:
                 raise r.err("range", f"min {lo_d:g} is greater than max {hi_d:g}")
             lo, hi = lo_d * unit, hi_d * unit
-        joints.append(Joint(motion, x, y, z, dh, offset, direction, (lo, hi), origin, unit))
+        joints.append(Joint(motion, x, y, z, dh, offset, direction, (lo, hi), origin,
+                            axis_u))  # type: ignore[arg-type]
     if kin == "chain" and not joints:
         raise top.err("joints", "a chain needs at least one 'R' or 'T' joint")
     if kin in ("mdh", "chain"):

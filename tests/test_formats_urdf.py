@@ -222,6 +222,15 @@ def test_convert_command_writes_urdf_and_reads_it_back(tmp_path):
 
 # --- an optional package that ships URDF files of arms ---------------------------------
 
+def _pose(pos, quat) -> np.ndarray:
+    import pybullet
+
+    T = np.eye(4)
+    T[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    T[:3, 3] = np.array(pos) * 1000.0
+    return T
+
+
 @pytest.mark.skipif(importlib.util.find_spec("pybullet_data") is None
                     or importlib.util.find_spec("pybullet") is None,
                     reason="pybullet (which ships URDFs of arms in pybullet_data) not installed")
@@ -250,12 +259,13 @@ def test_arms_shipped_by_pybullet_match_its_own_fk(rel, tip):
                 pybullet.resetJointState(body, i, v, physicsClientId=cid)
             st = pybullet.getLinkState(body, names[tip], computeForwardKinematics=True,
                                        physicsClientId=cid)
-            pos = np.array(st[4]) * 1000.0
-            R = np.array(pybullet.getMatrixFromQuaternion(st[5])).reshape(3, 3)
-            T = r.forward(q)
-            base = pybullet.getBasePositionAndOrientation(body, physicsClientId=cid)
-            assert np.allclose(base[0], 0) and np.allclose(base[1], [0, 0, 0, 1])
-            assert np.abs(T[:3, 3] - pos).max() < 1e-4  # pybullet keeps float32 frames
-            assert np.abs(T[:3, :3] - R).max() < 1e-6
+            # pybullet's base pose is the base link's centre of mass: undo its inertial frame
+            com = _pose(*pybullet.getBasePositionAndOrientation(body, physicsClientId=cid))
+            info = pybullet.getDynamicsInfo(body, -1, physicsClientId=cid)
+            base = com @ np.linalg.inv(_pose(info[3], info[4]))
+            T = np.linalg.inv(base) @ _pose(st[4], st[5])
+            F = r.forward(q)
+            assert np.abs(F[:3, 3] - T[:3, 3]).max() < 1e-4  # pybullet keeps float32 frames
+            assert np.abs(F[:3, :3] - T[:3, :3]).max() < 1e-6
     finally:
         pybullet.disconnect(cid)

@@ -85,10 +85,11 @@ def check_same(a: Robot, b: Robot, n: int = 64, seed: int = 0) -> None:
     q = rng.uniform(lo, hi, (n, a.dofs))
     d = np.abs(a.forward(q) - b.forward(q))
     err_p, err_r = float(d[:, :3, 3].max()), float(d[:, :3, :3].max())
-    if err_p > FK_TOL or err_r > 1e3 * FK_TOL * 1e-3:
+    if err_p > FK_TOL or err_r > FK_TOL:
         raise ConversionError(f"{a.name}: the {b.kinematics} rewrite differs from the "
                               f"{a.kinematics} source by {err_p:.3g} mm / {err_r:.3g} in the "
-                              "rotation; not written")
+                              "rotation (its geometry is only nearly of that form); not "
+                              "written: use chain, which holds any serial robot exactly")
 
 
 def _move_bodies(src: Robot, dst: Robot) -> tuple[object, ...]:
@@ -176,7 +177,7 @@ def _dh_rows(robot: Robot) -> tuple[Array, list[tuple[float, float, float, float
             base_pt = prev if prev is not None else p
             o = r + ((base_pt - r) @ w) * w
             v = o - base_pt
-            if np.linalg.norm(v) > tol:
+            if np.linalg.norm(v) > 1e-3 * tol:  # only coincident axes share x
                 x = v / np.linalg.norm(v)
             else:
                 x = xs[-1] if xs else _perp(u)

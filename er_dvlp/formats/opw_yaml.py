@@ -45,6 +45,10 @@ def _angle(p: Path, where: str, v: Any) -> float:
         if m:
             x = float(m.group(2))
             return math.radians(x) if m.group(1) == "deg" else x
+        try:  # YAML 1.1 reads 1e-1 as a string
+            return float(v)
+        except ValueError:
+            pass
     raise RobotFileError(p, where, f"must be a number (rad), deg(x) or rad(x), got {v!r}")
 
 
