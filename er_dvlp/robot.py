@@ -427,6 +427,11 @@ def _pre_frame(robot: Robot) -> Array:
     identity for the other descriptions."""
     if not robot.joints or robot.kinematics not in ("mdh", "chain"):
         return np.eye(4)
+    if any(j.post is None for j in robot.joints):
+        raise KinematicsError(
+            f"{robot.name}: the joints of a {robot.kinematics!r} robot need their constant "
+            "frames: build them with er_dvlp.formats.with_posts(kinematics, joints, tip) "
+            "or load the robot from a file")
     from .formats._chain import pre_frame
 
     return pre_frame(robot.kinematics, robot.joints[0])

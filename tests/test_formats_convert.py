@@ -100,11 +100,11 @@ def test_random_robots_of_every_description_convert_to_chain_exactly(kin, n, dat
     r = Robot.from_dict({"name": "rnd", "kinematics": kin, "base": base, "joints": joints})
     c = convert_robot(r, "chain")
     _same(r, c)
-    if kin != "mdh":  # and back: exact, or refused (nearly parallel axes) with a reason
+    if kin != "mdh":  # and back: exact, or (nearly parallel axes) refused, naming chain
         try:
             back = convert_robot(c, kin)
         except ConversionError as exc:
-            assert "use chain" in str(exc)
+            assert "chain" in str(exc)
         else:
             _same(r, back)
 

@@ -20,11 +20,11 @@ from typing import Any
 from ..errors import RobotFileError
 
 __all__ = ["ConversionError", "RobotFileWarning", "convert_robot", "load_file", "load_opw_yaml",
-           "load_urdf", "to_toml", "to_urdf", "write_urdf"]
+           "load_urdf", "to_toml", "to_urdf", "with_posts", "write_urdf"]
 
 _HOME = {"load_urdf": "urdf", "RobotFileWarning": "urdf", "load_opw_yaml": "opw_yaml",
          "write_urdf": "_urdf_write", "to_urdf": "_urdf_write",
-         "ConversionError": "convert", "to_toml": "_toml_write"}
+         "ConversionError": "convert", "to_toml": "_toml_write", "with_posts": "_chain"}
 
 
 def __getattr__(name: str) -> Any:  # lazy: er_dvlp.robot imports this package's helpers

@@ -54,9 +54,12 @@ def _angle(p: Path, where: str, v: Any) -> float:
 
 def opw_parameters(path: str | Path) -> dict[str, Any]:
     """The file's parameters: ``a1 .. c4`` [m], ``offsets`` [rad] and ``sign_corrections``."""
-    import yaml
-
     p = Path(path)
+    try:
+        import yaml
+    except ImportError:  # pragma: no cover - a core dependency
+        raise RobotFileError(p, None, "reading OPW yaml files needs PyYAML: "
+                             "pip install pyyaml") from None
     try:
         data = yaml.safe_load(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
