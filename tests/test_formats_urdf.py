@@ -72,8 +72,9 @@ def test_base_and_tip_links_choose_the_chain():
         load_urdf(DATA / "abb_irb2400.urdf", tip_link="nope")
 
 
-def test_solver_17_solves_the_imported_opw_urdf():
-    r = er.load_robot(DATA / "abb_irb2400.urdf")
+@pytest.mark.parametrize("name", ["abb_irb2400.urdf", "epson_ls6.urdf"])
+def test_solvers_17_and_19_solve_the_imported_opw_arm_and_scara(name):
+    r = er.load_robot(DATA / name)
     host = er.Host(r)
     for q in _joint_vectors(r, 10, seed=3):
         res = host.inverse(r.forward(q))
@@ -82,18 +83,8 @@ def test_solver_17_solves_the_imported_opw_urdf():
         for qs in res.q[ok]:
             assert np.abs(r.forward(qs) - r.forward(q)).max() < 1e-6
         d = np.abs(np.remainder(res.q[ok] - q + math.pi, 2 * math.pi) - math.pi)
+        d[:, ~r.rotary] = np.abs(res.q[ok] - q)[:, ~r.rotary]
         assert np.min(d.max(axis=1)) < 1e-6  # q itself (up to 2 pi) is among them
-
-
-def test_solver_19_solves_the_imported_scara_urdf():
-    r = er.load_robot(DATA / "epson_ls6.urdf")
-    host = er.Host(r)
-    for q in _joint_vectors(r, 10, seed=4):
-        res = host.inverse(r.forward(q))
-        ok = res.warnings == er.WARN_OK
-        assert ok.any()
-        for qs in res.q[ok]:
-            assert np.abs(r.forward(qs) - r.forward(q)).max() < 1e-6
 
 
 @pytest.mark.parametrize("path", SHIPPED + [DATA / a for a, _, _ in ARMS], ids=lambda p: p.name)
