@@ -106,6 +106,17 @@ def test_export_loads_in_yourdfpy_with_the_same_fk(path, tmp_path):
         np.testing.assert_allclose(tcp, r.tool, atol=1e-12)
 
 
+def test_export_with_a_tool_imports_back_with_the_tool(tmp_path):
+    r = er.load_robot(ROOT / "tutorial" / "robots" / "kr6_r700.toml")
+    r = r.replace(tool=er.xyzabc_to_frame(np.array([10.0, -20.0, 150.0, 0.3, -0.2, 0.1])))
+    back = load_urdf(write_urdf(r, tmp_path / "t.urdf"))
+    np.testing.assert_allclose(back.tool, r.tool, atol=1e-12)
+    for q in _joint_vectors(r, 10):
+        assert np.abs(back.forward_tcp(q) - r.forward_tcp(q)).max() < 1e-9
+        assert np.abs(back.forward(q) - r.forward(q)).max() < 1e-9
+    assert load_urdf(tmp_path / "t.urdf", tip_link="tcp").tool.tolist() == np.eye(4).tolist()
+
+
 def test_export_bodies_are_mesh_references_that_import_back_in_place(tmp_path):
     r = er.load_robot(ROOT / "tutorial" / "robots" / "kr125_dh.toml")
     assert r.bodies

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -135,3 +136,20 @@ def test_solver_17_and_the_jacobian_work_on_an_mdh_arm():
     for qs in res.q[ok]:
         assert np.abs(r.forward(qs) - r.forward(q)).max() < 1e-6
     np.testing.assert_allclose(r.jacobian(q), kr6.jacobian(q), atol=1e-9)
+
+
+@pytest.mark.parametrize("source", ["mdh", "urdf-opw", pytest.param("urdf-scara", marks=(
+    pytest.mark.xfail(strict=True, reason="solver 19 marks OK a target turned upside down "
+                      "(tilt pi about x: its tilt test reads only Dl[0:2, 2]); remove this "
+                      "mark with the fix in solvers/scara.py"),))])
+def test_the_conformance_kit_passes_on_mdh_and_imported_robots(source):
+    from er_dvlp.formats import convert_robot
+    from er_dvlp.testing import check_kinematics
+
+    data = Path(__file__).parent / "data"
+    robot = {"mdh": lambda: convert_robot(er.load_robot("tutorial/robots/kr6_r700.toml"),
+                                          "mdh"),
+             "urdf-opw": lambda: er.load_robot(data / "abb_irb2400.urdf"),
+             "urdf-scara": lambda: er.load_robot(data / "epson_ls6.urdf")}[source]()
+    report = check_kinematics(robot, examples=8, seed=1, entry_points=False)
+    assert report.passed, [r.name for r in report.failures]

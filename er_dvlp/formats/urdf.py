@@ -156,8 +156,15 @@ def load_urdf(path: str | Path, base_link: str | None = None, tip_link: str | No
             raise RobotFileError(p, None, f"several root links ({', '.join(roots)}); "
                                  "give base_link=...")
         base_link = root
+    tool = np.eye(4)
     if tip_link is None:
         tip_link = _default_tip(p, model, parent, base_link)
+        tcp = parent.get(tip_link)
+        if tip_link == "tcp" and tcp is not None and tcp.type == "fixed" and tcp.parent == "tip":
+            # this SDK's own export: TIP "tip", tool tTw = the fixed joint to "tcp"
+            tip_link = "tip"
+            tool = np.eye(4) if tcp.origin is None else np.array(tcp.origin, dtype=np.float64)
+            tool[:3, 3] *= 1000.0
     chain = _path_to(parent, base_link, tip_link)
     if chain is None:
         raise RobotFileError(p, "tip_link", f"link {tip_link!r} does not hang below "
@@ -167,7 +174,7 @@ def load_urdf(path: str | Path, base_link: str | None = None, tip_link: str | No
         raise RobotFileError(p, None, f"no moving joint between {base_link!r} and "
                              f"{tip_link!r}")
     robot = Robot(name=name or model.name or p.stem, kinematics="chain",
-                  joints=with_posts("chain", joints, fixed), path=p.resolve(),
+                  joints=with_posts("chain", joints, fixed), tool=tool, path=p.resolve(),
                   description=f"from {p.name}: {base_link} -> {tip_link}")
     bodies = _bodies(p, model, robot, placed, base_link)
     return robot.replace(bodies=bodies, inverse=_detect(robot))
