@@ -167,6 +167,8 @@ BAD = {
     "floating": (["a", "b"], _joint("j1", "a", "b", kind="floating"), "joint 'j1'",
                  "not supported"),
     "not xml": (None, None, None, "not a valid XML"),
+    "no child": (["a"], '<joint name="j1" type="fixed"><parent link="a"/></joint>\n',
+                 "joint 'j1'", '<child link="..."/>'),
 }
 
 

@@ -68,6 +68,18 @@ def _parse(path: Path) -> Any:
     if root.tag != "robot":
         raise RobotFileError(path, f"<{root.tag}>", "a URDF file has a <robot> root element")
     etree.strip_tags(root, etree.Comment)
+    for i, el in enumerate(root.findall("joint")):
+        name = el.get("name")
+        what = f"joint {name!r}" if name else f"<joint> {i + 1}"
+        if not name:
+            raise RobotFileError(path, what, "has no name attribute")
+        for tag in ("parent", "child"):
+            sub = el.find(tag)
+            if sub is None or not sub.get("link"):
+                raise RobotFileError(path, what, f'needs <{tag} link="..."/>')
+    for i, el in enumerate(root.findall("link")):
+        if not el.get("name"):
+            raise RobotFileError(path, f"<link> {i + 1}", "has no name attribute")
     try:
         return ydp.URDF._parse_robot(xml_element=root)
     except Exception as exc:  # yourdfpy raises bare KeyError/AttributeError on bad XML
