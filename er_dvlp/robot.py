@@ -640,29 +640,12 @@ def _parse(data: Mapping[str, Any], path: Path | None) -> Robot:
         r = _Reader(where, f"joints[{i}]", table)
         axis_u = origin = None
         if kin == "chain":
-            jt = r.string("type", "R")
-            if jt not in ("R", "T", "fixed"):
-                raise r.err("type", f"must be 'R' (rotation), 'T' (translation) or 'fixed', "
-                            f"got {jt!r}")
-            r.only(("type", "xyz", "rpy", "abc") if jt == "fixed"
-                   else ("type", "xyz", "rpy", "abc", "axis", *common))
-            if "rpy" in table and "abc" in table:
-                raise r.err("abc", "give rpy (URDF: R = Rz(y) Ry(p) Rx(r)) or abc "
-                            "(R = Rz(A) Ry(B) Rx(C)), not both")
-            xyz = r.vector("xyz", 3, (0.0, 0.0, 0.0))
-            abc = r.vector("abc", 3, (0.0, 0.0, 0.0))
-            if "rpy" in table:
-                abc = r.vector("rpy", 3)[::-1]
-            fixed = fixed @ xyzabc_to_frame(np.array([*xyz, *(np.array(abc) * RAD)]))
-            if jt == "fixed":
+            from .formats._chain import read_chain_joint
+
+            fixed, origin, axis_u = read_chain_joint(r, fixed, common)
+            if origin is None:  # a fixed joint
                 continue
-            u = np.array(r.vector("axis", 3, (0.0, 0.0, 1.0)))
-            if np.linalg.norm(u) < 1e-9:
-                raise r.err("axis", f"must be a non-zero vector, got {u.tolist()}")
-            axis_u = tuple((u / np.linalg.norm(u)).tolist())
-            origin, fixed = fixed, np.eye(4)
-            origin.setflags(write=False)
-            motion = "Rz" if jt == "R" else "Tz"
+            motion = "Rz" if r.table.get("type", "R") == "R" else "Tz"
             x = y = z = 0.0
             dh = None
         elif kin == "standard":

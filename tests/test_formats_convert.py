@@ -138,3 +138,21 @@ def test_convert_command(tmp_path, capsys):
     assert main(["convert", str(pal), "--to", "chain"]) == 2
     err = capsys.readouterr().err
     assert "plugin" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("joint,field,text", [
+    ({"type": "P"}, "joints[0].type", "'fixed'"),
+    ({"type": "R", "rpy": [0, 0, 0], "abc": [0, 0, 0]}, "joints[0].abc", "not both"),
+    ({"type": "R", "axis": [0, 0, 0]}, "joints[0].axis", "non-zero"),
+    ({"type": "fixed", "range": [0, 1]}, "joints[0].range", "unknown key"),
+    ({"type": "R", "d": 5.0}, "joints[0].d", "unknown key"),
+])
+def test_bad_chain_tables_name_the_field(joint, field, text):
+    with pytest.raises(er.RobotFileError, match=text) as exc:
+        Robot.from_dict({"name": "b", "kinematics": "chain", "joints": [joint]})
+    assert exc.value.field == field
+
+
+def test_a_chain_of_only_fixed_joints_is_refused():
+    with pytest.raises(er.RobotFileError, match="at least one 'R' or 'T'"):
+        Robot.from_dict({"name": "b", "kinematics": "chain", "joints": [{"type": "fixed"}]})

@@ -19,12 +19,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..frames import rob_kin_rot, trans
+from ..frames import RAD, rob_kin_rot, trans, xyzabc_to_frame
 
 if TYPE_CHECKING:
-    from ..robot import Joint, Robot
+    from ..robot import Joint, Robot, _Reader
 
-__all__ = ["align", "chain_tip", "pre_frame", "with_posts"]
+__all__ = ["align", "chain_tip", "pre_frame", "read_chain_joint", "with_posts"]
 
 Array = NDArray[np.float64]
 
@@ -99,3 +99,33 @@ def chain_tip(robot: Robot) -> Array:
     last = robot.joints[-1]
     assert last.unit is not None and last.post is not None
     return align(last.unit) @ np.asarray(last.post)
+
+
+def read_chain_joint(r: _Reader, fixed: Array, common: Sequence[str]
+                     ) -> tuple[Array, Array | None, tuple[float, float, float] | None]:
+    """One ``[[joints]]`` table of a ``chain`` file, after the fixed frame ``fixed`` [mm]
+    gathered since the last moving joint. Returns the new fixed frame and, for a moving
+    joint, its origin (read-only 4x4) and unit axis; ``(fixed, None, None)`` for a fixed
+    joint."""
+    table = r.table
+    jt = r.string("type", "R")
+    if jt not in ("R", "T", "fixed"):
+        raise r.err("type", f"must be 'R' (rotation), 'T' (translation) or 'fixed', got {jt!r}")
+    r.only(("type", "xyz", "rpy", "abc") if jt == "fixed"
+           else ("type", "xyz", "rpy", "abc", "axis", *common))
+    if "rpy" in table and "abc" in table:
+        raise r.err("abc", "give rpy (URDF: R = Rz(y) Ry(p) Rx(r)) or abc "
+                    "(R = Rz(A) Ry(B) Rx(C)), not both")
+    xyz = r.vector("xyz", 3, (0.0, 0.0, 0.0))
+    abc = r.vector("abc", 3, (0.0, 0.0, 0.0))
+    if "rpy" in table:
+        abc = r.vector("rpy", 3)[::-1]
+    fixed = fixed @ xyzabc_to_frame(np.array([*xyz, *(np.array(abc) * RAD)]))
+    if jt == "fixed":
+        return fixed, None, None
+    u = np.array(r.vector("axis", 3, (0.0, 0.0, 1.0)))
+    if np.linalg.norm(u) < 1e-9:
+        raise r.err("axis", f"must be a non-zero vector, got {u.tolist()}")
+    unit = tuple((u / np.linalg.norm(u)).tolist())
+    fixed.setflags(write=False)
+    return np.eye(4), fixed, unit  # type: ignore[return-value]
