@@ -106,3 +106,23 @@ def test_bad_yaml_gives_one_clear_error_and_exit_2(tmp_path, text, where, capsys
         er.load_robot(p)
     assert main(["fk", str(p), "--q", "0", "0", "0", "0", "0", "0"]) == 2
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_random_parameters_with_a_lateral_offset_match_the_opw_forward(tmp_path):
+    rng = np.random.default_rng(11)
+    for k in range(10):
+        prm = dict(zip(("a1", "a2", "b", "c1", "c2", "c3", "c4"),
+                       rng.uniform(-0.5, 0.5, 7).round(4).tolist(), strict=True))
+        off = rng.uniform(-3, 3, 6).round(3).tolist()
+        sign = rng.choice([-1, 1], 6).tolist()
+        p = tmp_path / f"opw_parameters_r{k}.yaml"
+        p.write_text("opw_kinematics_geometric_parameters: {"
+                     + ", ".join(f"{key}: {v}" for key, v in prm.items()) + "}\n"
+                     f"opw_kinematics_joint_offsets: {off}\n"
+                     f"opw_kinematics_joint_sign_corrections: {sign}\n")
+        r = er.load_robot(p)
+        full = {**prm, "offsets": off, "sign_corrections": sign}
+        for q in rng.uniform(-3, 3, (10, 6)):
+            T = opw_forward(full, q)
+            T[:3, 3] *= 1000.0
+            assert np.abs(r.forward(q) - T).max() < 1e-9
