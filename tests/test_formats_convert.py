@@ -80,15 +80,23 @@ length = st.floats(-800, 800)
 
 
 @settings(max_examples=30, deadline=None)
-@given(kin=st.sampled_from(["dh", "mdh", "universal"]), n=st.integers(1, 7),
+@given(kin=st.sampled_from(["dh", "mdh", "universal", "standard"]), n=st.integers(1, 7),
        data=st.data())
 def test_random_robots_of_every_description_convert_to_chain_exactly(kin, n, data):
+    extra = {}
+    if kin == "standard":
+        n = 6
+        extra = {"standard": {k: data.draw(length) for k in (
+            "l1x", "l1y", "l1z", "l2x", "l2y", "l2z", "l3x", "l3y", "l3z", "l5z")}}
     joints = []
     for _ in range(n):
         t = data.draw(st.sampled_from("RT"))
         common = {"offset": data.draw(st.floats(-90, 90)),
                   "direction": data.draw(st.sampled_from([1, -1]))}
-        if kin == "universal":
+        if kin == "standard":
+            j = {}
+            common["direction"] = 1 if t == "R" else -1  # any: standard joints are all R
+        elif kin == "universal":
             j = {"motion": t + data.draw(st.sampled_from("xyz")), "x": data.draw(length),
                  "y": data.draw(length), "z": data.draw(length)}
         else:
@@ -97,10 +105,11 @@ def test_random_robots_of_every_description_convert_to_chain_exactly(kin, n, dat
         joints.append({**j, **common})
     base = {"xyz": [data.draw(length) for _ in range(3)],
             "abc": [data.draw(angle) for _ in range(3)]}
-    r = Robot.from_dict({"name": "rnd", "kinematics": kin, "base": base, "joints": joints})
+    r = Robot.from_dict({"name": "rnd", "kinematics": kin, "base": base, "joints": joints,
+                         **extra})
     c = convert_robot(r, "chain")
     _same(r, c)
-    if kin != "mdh":  # and back: exact, or (nearly parallel axes) refused, naming chain
+    if kin in ("dh", "universal"):  # and back: exact, or (nearly parallel axes) refused, naming chain
         try:
             back = convert_robot(c, kin)
         except ConversionError as exc:
@@ -125,6 +134,15 @@ def test_chain_files_take_rpy_or_abc_and_fold_fixed_joints():
     R[:3, :3] = np.eye(3) + math.sin(0.7) * K + (1 - math.cos(0.7)) * K @ K
     F2 = F1 @ R @ er.trans(0, 50, 0) @ er.rob_kin_rot(0, -math.pi / 2) @ er.trans(30, 0, 0)
     assert np.abs(a.forward(q) - F2 @ er.trans(0, 0, 5)).max() < 1e-9
+
+
+def test_convert_command_takes_base_and_tip_links(tmp_path, capsys):
+    urdf = ROOT / "tests" / "data" / "abb_irb2400.urdf"
+    assert main(["convert", str(urdf), "--to", "chain", "--base-link", "link_1",
+                 "--tip-link", "link_5"]) == 0
+    assert capsys.readouterr().out.count("[[joints]]") == 4
+    assert main(["convert", str(urdf), "--to", "chain", "--tip-link", "nope"]) == 2
+    assert "no link named 'nope'" in capsys.readouterr().err
 
 
 def test_convert_command(tmp_path, capsys):
