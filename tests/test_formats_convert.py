@@ -83,7 +83,7 @@ length = st.floats(-800, 800)
 @given(kin=st.sampled_from(["dh", "mdh", "universal", "standard"]), n=st.integers(1, 7),
        data=st.data())
 def test_random_robots_of_every_description_convert_to_chain_exactly(kin, n, data):
-    extra = {}
+    extra: dict[str, object] = {}
     if kin == "standard":
         n = 6
         extra = {"standard": {k: data.draw(length) for k in (
@@ -94,7 +94,7 @@ def test_random_robots_of_every_description_convert_to_chain_exactly(kin, n, dat
         common = {"offset": data.draw(st.floats(-90, 90)),
                   "direction": data.draw(st.sampled_from([1, -1]))}
         if kin == "standard":
-            j = {}
+            j: dict[str, object] = {}
             common["direction"] = 1 if t == "R" else -1  # any: standard joints are all R
         elif kin == "universal":
             j = {"motion": t + data.draw(st.sampled_from("xyz")), "x": data.draw(length),
@@ -109,7 +109,7 @@ def test_random_robots_of_every_description_convert_to_chain_exactly(kin, n, dat
                          **extra})
     c = convert_robot(r, "chain")
     _same(r, c)
-    if kin in ("dh", "universal"):  # and back: exact, or (nearly parallel axes) refused, naming chain
+    if kin in ("dh", "universal"):  # back: exact, or refused (nearly parallel axes)
         try:
             back = convert_robot(c, kin)
         except ConversionError as exc:
