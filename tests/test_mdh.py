@@ -138,10 +138,7 @@ def test_solver_17_and_the_jacobian_work_on_an_mdh_arm():
     np.testing.assert_allclose(r.jacobian(q), kr6.jacobian(q), atol=1e-9)
 
 
-@pytest.mark.parametrize("source", ["mdh", "urdf-opw", pytest.param("urdf-scara", marks=(
-    pytest.mark.xfail(strict=True, reason="solver 19 marks OK a target turned upside down "
-                      "(tilt pi about x: its tilt test reads only Dl[0:2, 2]); remove this "
-                      "mark with the fix in solvers/scara.py"),))])
+@pytest.mark.parametrize("source", ["mdh", "urdf-opw", "urdf-scara"])
 def test_the_conformance_kit_passes_on_mdh_and_imported_robots(source):
     from er_dvlp.formats import convert_robot
     from er_dvlp.testing import check_kinematics
