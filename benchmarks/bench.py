@@ -3,7 +3,9 @@
 Sections: fk, host, opw, scara, helpers, plugins, start, numerical, check, peers
 (default: all). Prints one markdown table per section, with the figures that
 docs/performance.md records, and the machine's load (``uptime``) under each title: time
-on a quiet machine. Each figure is the median of several repeats.
+on a quiet machine. Each figure is the median of several repeats. ``--cpu`` times with
+the calling thread's CPU clock instead of the wall clock: on a busy machine that keeps
+the single-thread figures near what a quiet one gives (not for the threaded batches).
 """
 
 from __future__ import annotations
@@ -29,15 +31,18 @@ ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ROOT / "tutorial" / "robots"
 
 
+CLOCK = time.perf_counter
+
+
 def timed(f: Callable[[], object], repeat: int = 5, number: int = 1) -> float:
-    """Median seconds of one call of f."""
+    """Median seconds of one call of f (wall clock, or CPU with --cpu)."""
     f()
     out = []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = CLOCK()
         for _ in range(number):
             f()
-        out.append((time.perf_counter() - t) / number)
+        out.append((CLOCK() - t) / number)
     return statistics.median(out)
 
 
@@ -200,20 +205,29 @@ def _run(args: list[str], env: dict[str, str] | None = None) -> float:
 def bench_start() -> None:
     header("Start-up: process start to first answer (subprocesses)")
     exe = str(Path(sys.executable).with_name("er-dvlp"))
-    ik = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10"]
-    sc = [exe, "ik", "sr6_dh", "--pose", "400", "200", "500", "0", "0", "30"]
+    ik = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10",
+          "--kin", "17"]
+    sc = [exe, "ik", "sr6_dh", "--pose", "400", "200", "500", "0", "0", "30", "--kin", "19"]
+    plug = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10"]
     t = _run([sys.executable, "-c", "import er_dvlp"])
     row("python -c 'import er_dvlp' (no numba)", f"{t:.2f} s")
     t = _run([exe, "robots"])
     row("er-dvlp robots (solves nothing: no numba)", f"{t:.2f} s")
     with tempfile.TemporaryDirectory() as tmp:  # an empty numba cache: a fresh install
         env = {**os.environ, "NUMBA_CACHE_DIR": tmp}
-        cold = _run(ik, env) + _run(sc, env)
-        row("first calls after install: ik on the KR 125/2 + ik on the SR6 (compiles)",
-            f"{cold:.1f} s", "<= 15 s", "yes" if cold <= 15 else "no")
-        warm = min(_run(ik, env) for _ in range(3))
-        row("later: er-dvlp ik on the KR 125/2 (cached kernels)", f"{warm:.2f} s", "<= 1 s",
-            "yes" if warm <= 1 else "no")
+        for what, args in (("ik --kin 17 on the KR 125/2 (kernels opw, helpers)", ik),
+                           ("ik --kin 19 on the SR6 (scara; helpers cached)", sc),
+                           ("ik on the KR 125/2 with its plugin, slot 11 (helpers)", plug)):
+            cold = _run(args, env)
+            row(f"first call after install: {what}", f"{cold:.1f} s", "<= 15 s",
+                "yes" if cold <= 15 else "no")
+            if args is sc:  # drop the cache again for the plugin's own first call
+                for f in Path(tmp).rglob("*.nb[ic]"):
+                    f.unlink()
+        for what, args in (("ik --kin 17", ik), ("ik with the plugin", plug)):
+            warm = min(_run(args, env) for _ in range(3))
+            row(f"later: er-dvlp {what} on the KR 125/2 (cached)", f"{warm:.2f} s", "<= 1 s",
+                "yes" if warm <= 1 else "no")
 
 
 def bench_numerical() -> None:
@@ -288,6 +302,11 @@ SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "scara": bench
             "numerical": bench_numerical, "check": bench_check, "peers": bench_peers}
 
 if __name__ == "__main__":
-    names = sys.argv[1:] or list(SECTIONS)
+    args = sys.argv[1:]
+    if "--cpu" in args:
+        args.remove("--cpu")
+        CLOCK = time.thread_time
+        print("times: CPU of the calling thread (--cpu)")
+    names = args or list(SECTIONS)
     for n in names:
         SECTIONS[n]()

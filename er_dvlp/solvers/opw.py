@@ -247,17 +247,30 @@ def _params(robot: Robot) -> Array:
 
 def params(robot: Robot) -> Array:
     """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    return robot.cached("opw-kernel", lambda: _params(robot))  # type: ignore[no-any-return]
+    P = robot._cache.get("opw-kernel")
+    if P is None:
+        P = robot.cached("opw-kernel", lambda: _params(robot))
+    return P  # type: ignore[no-any-return]
 
 
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """All 8 configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
     alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
-    T = np.asarray(bTt, dtype=np.float64)
-    if T.ndim != 3 or T.shape[1:] != (4, 4):
+    P = params(robot)
+    T = bTt if type(bTt) is np.ndarray and bTt.dtype == _F64 else np.asarray(bTt, np.float64)
+    if T.ndim != 3 or T.shape[1] != 4 or T.shape[2] != 4:
         raise KinematicsError(f"{robot.name}: solver 17 takes targets (N, 4, 4), "
                               f"got shape {T.shape}")
-    return load("opw").solve(T, params(robot))  # type: ignore[no-any-return]
+    return _kernel()(T, P)  # type: ignore[no-any-return]
 
 
+_F64 = np.dtype(np.float64)
+_solve = None
+
+
+def _kernel():  # type: ignore[no-untyped-def]
+    global _solve
+    if _solve is None:
+        _solve = load("opw").solve
+    return _solve

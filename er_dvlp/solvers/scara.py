@@ -123,17 +123,24 @@ def _params(robot: Robot) -> Array:
 
 def params(robot: Robot) -> Array:
     """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    return robot.cached("scara-kernel", lambda: _params(robot))  # type: ignore[no-any-return]
+    P = robot._cache.get("scara-kernel")
+    if P is None:
+        P = robot.cached("scara-kernel", lambda: _params(robot))
+    return P  # type: ignore[no-any-return]
 
 
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """Both configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 2, 4)`` [rad, mm] and ``warnings (N, 2)``. One target is a batch of one."""
-    T = np.asarray(bTt, dtype=np.float64)
-    if T.ndim != 3 or T.shape[1:] != (4, 4):
+    P = params(robot)
+    T = bTt if type(bTt) is np.ndarray and bTt.dtype == _F64 else np.asarray(bTt, np.float64)
+    if T.ndim != 3 or T.shape[1] != 4 or T.shape[2] != 4:
         raise KinematicsError(f"{robot.name}: solver {NUMBER} takes targets (N, 4, 4), "
                               f"got shape {T.shape}")
-    return load("scara").solve(T, params(robot))  # type: ignore[no-any-return]
+    return load("scara").solve(T, P)  # type: ignore[no-any-return]
+
+
+_F64 = np.dtype(np.float64)
 
 
 inverse, inverse_batch = single_and_batch(solve)
