@@ -11,7 +11,6 @@ the single-thread figures near what a quiet one gives (not for the threaded batc
 from __future__ import annotations
 
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -134,13 +133,32 @@ def bench_opw() -> None:
     row("inverse_batch of one target (what the host calls)", f"{tb * 1e6:.2f} us", "~1 us")
     tv = timed(lambda: opw.solve(r, T[:1]), number=5000)
     row("opw.solve with N = 1", f"{tv * 1e6:.2f} us")
+    ratio = _peak_ratio("opw", "kr125_universal.toml", 500_000)
+    row("memory of a batch of 500k, times its result size", f"{ratio:.2f}x", "<= 2x",
+        "yes" if ratio <= 2 else "no")
 
 
-def _peak_mb(f: Callable[[], object]) -> float:
-    """Growth of the process's peak resident memory during f() [MB] (Linux: KiB units)."""
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    f()
-    return (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
+_PEAK = """
+import resource, sys, numpy as np, er_dvlp as er
+from er_dvlp.solvers import {mod} as m
+r = er.load_robot({robot!r})
+few = r.forward(np.random.default_rng(0).uniform(-1.0, 1.0, (1000, r.dofs)))
+T = np.tile(few, ({n} // 1000, 1, 1))  # the input, without the temporaries of FK
+m.solve(r, T[:10])
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+q, w = m.solve(r, T)
+grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
+print(grown * 1024 / (q.nbytes + w.nbytes))
+"""
+
+
+def _peak_ratio(mod: str, robot: str, n: int) -> float:
+    """Growth of the peak resident memory of a fresh process while it solves n targets,
+    over the result's size (Linux: ru_maxrss in KiB)."""
+    code = _PEAK.format(mod=mod, robot=str(ROBOTS / robot), n=n)
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                         text=True)
+    return float(out.stdout.split()[-1])
 
 
 def bench_scara() -> None:
@@ -151,10 +169,9 @@ def bench_scara() -> None:
     scara.solve(r, T[:10])
     t = timed(lambda: scara.solve(r, T), repeat=3)
     row("batch of 1 M, poses/s", f"{n / t / 1e6:.2f} M")
-    result_mb = n * 2 * (4 + 1) * 8 / 2**20
-    peak = _peak_mb(lambda: scara.solve(r, T))
-    row("memory of a batch of 1 M / its result size", f"{peak:.0f} MB / {result_mb:.0f} MB",
-        "<= 2x", "yes" if peak <= 2 * result_mb else "no")
+    ratio = _peak_ratio("scara", "sr6_dh.toml", n)
+    row("memory of a batch of 1 M, times its result size", f"{ratio:.2f}x", "<= 2x",
+        "yes" if ratio <= 2 else "no")
     t1 = timed(lambda: scara.solve(r, T[:1]), number=5000)
     row("scara.solve with N = 1", f"{t1 * 1e6:.2f} us")
 
