@@ -31,13 +31,29 @@ _loaded: dict[str, ModuleType] = {}
 DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar",), "scara": ("_scalar",)}
 
 
+def _cache_roots() -> list[Path]:
+    """Where numba may keep this package's cache besides next to the source:
+    ``NUMBA_CACHE_DIR``, or its per-user cache folder (when the package folder is not
+    writable, e.g. a system-wide install)."""
+    roots = []
+    extra = os.environ.get("NUMBA_CACHE_DIR")
+    if extra:
+        roots.append(Path(extra))
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    roots.append(Path(xdg) / "numba" if xdg else Path.home() / ".cache" / "numba")
+    roots.append(Path.home() / "Library" / "Caches" / "numba")  # macOS
+    if os.environ.get("LOCALAPPDATA"):
+        roots.append(Path(os.environ["LOCALAPPDATA"]) / "numba" / "numba" / "Cache")
+    return [r for r in roots if r.is_dir()]
+
+
 def _cache_files(name: str) -> list[Path]:
     """numba's cache files of kernel module ``name``: next to the source (where numba
-    writes them when the package folder is writable) or under ``NUMBA_CACHE_DIR``."""
+    writes them when the package folder is writable), else under a cache root in a
+    folder named after this package's folder."""
     files = list((_HERE / "__pycache__").glob(f"{name}.*.nb[ic]"))
-    extra = os.environ.get("NUMBA_CACHE_DIR")
-    if extra and Path(extra).is_dir():
-        files += Path(extra).glob(f"{_HERE.name}*/{name}.*.nb[ic]")
+    for root in _cache_roots():
+        files += root.glob(f"{_HERE.name}*/{name}.*.nb[ic]")
     return files
 
 
