@@ -2,8 +2,9 @@
 
 Each mirrors one documented numpy helper of :mod:`er_dvlp.frames` for one value, with the
 same operations in the same order, so that a kernel gives the answers of the helper:
-:func:`sssa1` is ``frames.sssa``, :func:`wrap1` the solvers' wrap into [-pi, pi),
-:func:`range1` ``frames.travel_range_alternative`` for one joint.
+:func:`sssa_cs` is ``frames.sssa`` (with the angle's cosine and sine), :func:`wrap1` the
+solvers' wrap into [-pi, pi), :func:`range1` ``frames.travel_range_alternative`` for one
+joint; :func:`rank` is the warning of a configuration.
 
 Import this module only from kernel modules (which :func:`er_dvlp._kernels.load` imports):
 it imports numba. :data:`er_dvlp._kernels.DEPENDS` names the kernel modules compiled with
@@ -15,8 +16,14 @@ from __future__ import annotations
 import math
 
 import numba
+from numba import float64, int64, types
 
-__all__ = ["GIMBAL_EPS", "RANGE_EPS", "range1", "sssa1", "sssa_cs", "wrap1"]
+__all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "range1", "rank", "sssa_cs", "wrap1"]
+
+#: Signature of a solver kernel: targets (n, 4, 4) in any layout, read-only or not, and
+#: the read-only parameter array -> joint values (n, configs, dofs), warnings (n, configs).
+SOLVER_SIG = types.Tuple((float64[:, :, ::1], int64[:, ::1]))(
+    types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True))
 
 #: The values of er_dvlp.frames (kept here so that kernels never import numpy helpers).
 GIMBAL_EPS = 1e-12
@@ -26,30 +33,11 @@ HALF_INV_PI = 0.5 / math.pi
 
 
 @numba.njit(cache=True, inline="always")
-def sssa1(x: float, y: float, z: float) -> float:
-    """Angle [rad] opposite side x of the triangle (x, y, z), Kahan's formula; 0 or pi
-    where the sides form no triangle, NaN for NaN sides (``frames.sssa``)."""
-    if x != x or y != y or z != z:
-        return math.nan
-    if x <= abs(y - z):
-        return 0.0
-    if x >= y + z:
-        return math.pi
-    big = max(y, z)
-    small = min(y, z)
-    if small >= x:
-        mu = x - (big - small)
-    else:
-        mu = small - (big - x)
-    num = ((big - small) + x) * mu
-    den = (big + (small + x)) * ((big - x) + small)
-    return 2.0 * math.atan(math.sqrt(max(num, 0.0) / den))
-
-
-@numba.njit(cache=True, inline="always")
 def sssa_cs(x: float, y: float, z: float) -> tuple[float, float, float]:
-    """:func:`sssa1` and the cosine and sine of the angle, from the half-angle tangent
-    t of Kahan's formula (no further trigonometry): ``(angle, cos, sin)``."""
+    """``frames.sssa(x, y, z)``, the angle [rad] opposite side x of the triangle (x, y, z)
+    by Kahan's formula (0 or pi where the sides form no triangle, NaN for a NaN side),
+    and its cosine and sine from the half-angle tangent t (no further trigonometry):
+    ``(angle, cos, sin)``."""
     if x != x or y != y or z != z:
         return math.nan, math.nan, math.nan
     if x <= abs(y - z):
@@ -94,3 +82,18 @@ def range1(v: float, lo: float, hi: float, rotary: bool) -> tuple[float, bool]:
     if alt <= hi + RANGE_EPS:
         return alt, True
     return v, False
+
+
+OK, UNREACH, SINGULAR, SWE_EXCEED = 0, 1, 2, 3
+
+
+@numba.njit(cache=True, inline="always")
+def rank(unreach: bool, inside: bool, singular: bool) -> int:
+    """The warning of a configuration: Unreach > SWE Exceed > Singular > OK."""
+    if unreach:
+        return UNREACH
+    if not inside:
+        return SWE_EXCEED
+    if singular:
+        return SINGULAR
+    return OK

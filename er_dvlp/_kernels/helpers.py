@@ -93,6 +93,19 @@ def _rot_entry(axis: int, angle_c: float, angle_s: float, r: int, c: int) -> flo
     return -angle_s
 
 
+@numba.njit(cache=True, inline="always")
+def _rot2(i: int, ci: float, si: float, j: int, cj: float, sj: float) -> np.ndarray:
+    """``R_i R_j`` of two elementary rotations (cos, sin of each angle), 3 x 3."""
+    out = np.empty((3, 3))
+    for r in range(3):
+        for c in range(3):
+            acc = 0.0
+            for m in range(3):
+                acc += _rot_entry(i, ci, si, r, m) * _rot_entry(j, cj, sj, m, c)
+            out[r, c] = acc
+    return out
+
+
 @numba.njit(float64[::1](F2, int64, int64, int64), **_OPTS)
 def frame_to_vec(M: np.ndarray, i: int, j: int, k: int) -> np.ndarray:
     """Angles (a, b, c) of ``R = R_i(a) R_j(b) R_k(c)`` (``frame_to_vec_idx``, same rules:
@@ -114,15 +127,7 @@ def frame_to_vec(M: np.ndarray, i: int, j: int, k: int) -> np.ndarray:
     if lock:
         c = 0.0
     # N = R_j(b) R_k(c); rest = M N^T; a = angle about i of rest
-    cb_, sb_ = math.cos(b), math.sin(b)
-    cc_, sc_ = math.cos(c), math.sin(c)
-    N = np.empty((3, 3))
-    for r in range(3):
-        for col in range(3):
-            acc = 0.0
-            for m in range(3):
-                acc += _rot_entry(j, cb_, sb_, r, m) * _rot_entry(k, cc_, sc_, m, col)
-            N[r, col] = acc
+    N = _rot2(j, math.cos(b), math.sin(b), k, math.cos(c), math.sin(c))
     u = (i + 1) % 3
     v = (i + 2) % 3
     rvu = M[v, 0] * N[u, 0] + M[v, 1] * N[u, 1] + M[v, 2] * N[u, 2]
@@ -136,16 +141,8 @@ def frame_to_vec(M: np.ndarray, i: int, j: int, k: int) -> np.ndarray:
 @numba.njit(OUT2(F1, int64, int64, int64), **_OPTS)
 def vec_to_frame(v: np.ndarray, i: int, j: int, k: int) -> np.ndarray:
     """Frame of ``R = R_i(v0) R_j(v1) R_k(v2)`` with zero position (``vec_idx_to_frame``)."""
-    ca, sa = math.cos(v[0]), math.sin(v[0])
-    cb, sb = math.cos(v[1]), math.sin(v[1])
+    AB = _rot2(i, math.cos(v[0]), math.sin(v[0]), j, math.cos(v[1]), math.sin(v[1]))
     cc, sc = math.cos(v[2]), math.sin(v[2])
-    AB = np.empty((3, 3))
-    for r in range(3):
-        for c in range(3):
-            acc = 0.0
-            for m in range(3):
-                acc += _rot_entry(i, ca, sa, r, m) * _rot_entry(j, cb, sb, m, c)
-            AB[r, c] = acc
     out = np.zeros((4, 4))
     for r in range(3):
         for c in range(3):

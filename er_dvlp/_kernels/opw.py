@@ -16,9 +16,9 @@ import math
 
 import numba
 import numpy as np
-from numba import float64, int64, prange, types
+from numba import prange
 
-from ._scalar import GIMBAL_EPS, range1, sssa_cs, wrap1
+from ._scalar import GIMBAL_EPS, SOLVER_SIG, range1, rank, sssa_cs, wrap1
 
 __all__ = ["NP", "PARALLEL_MIN", "solve"]
 
@@ -58,7 +58,6 @@ NP = 123        # length of P
 
 SINGULAR_TOL = 1e-6
 ELBOW_TOL = 1e-5
-OK, UNREACH, SINGULAR, SWE_EXCEED = 0, 1, 2, 3
 PARALLEL_MIN = 256
 BLOCK = 64
 
@@ -265,22 +264,10 @@ def _put(P: np.ndarray, src: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k
         val, ok = range1(wrap1(src[j]), P[P_LO + j], P[P_HI + j], True)
         q[i, k, j] = val
         inside = inside and ok
-    if unreach:
-        w[i, k] = UNREACH
-    elif not inside:
-        w[i, k] = SWE_EXCEED
-    elif singular:
-        w[i, k] = SINGULAR
-    else:
-        w[i, k] = OK
+    w[i, k] = rank(unreach, inside, singular)
 
 
-# targets in any layout, read-only or not; the parameters read-only
-_SIG = types.Tuple((float64[:, :, ::1], int64[:, ::1]))(
-    types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True))
-
-
-@numba.njit(_SIG, cache=True, parallel=True)
+@numba.njit(SOLVER_SIG, cache=True, parallel=True)
 def solve(T: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 8, 6)`` joint
     values [rad], ``w (n, 8)`` warning codes."""

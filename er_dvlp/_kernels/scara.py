@@ -13,9 +13,9 @@ import math
 
 import numba
 import numpy as np
-from numba import float64, int64, prange, types
+from numba import prange
 
-from ._scalar import range1, sssa1, wrap1
+from ._scalar import SOLVER_SIG, range1, rank, sssa_cs, wrap1
 
 __all__ = ["NP", "PARALLEL_MIN", "solve"]
 
@@ -40,7 +40,6 @@ P_ROT = 58
 NP = 62
 
 ELBOW_TOL = 1e-5
-OK, UNREACH, SINGULAR, SWE_EXCEED = 0, 1, 2, 3
 PARALLEL_MIN = 512
 BLOCK = 128
 
@@ -73,9 +72,10 @@ def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
         l1 = P[P_L1]
         l2 = P[P_L2]
         reach = P[P_REACH]
-        acos_e = math.pi - sssa1(D, l1, l2)
+        gamma, _, sg = sssa_cs(D, l1, l2)
+        acos_e = math.pi - gamma  # exterior elbow angle, precise when nearly flat
         unreach = D > l1 + l2 + reach or D < abs(l1 - l2) - reach
-        singular = abs(math.sin(acos_e)) < ELBOW_TOL
+        singular = abs(sg) < ELBOW_TOL  # |sin(acos_e)|
         # orientation: the rest R R_tip0^T must be a turn about z
         g = P_RTIP0
         d00 = R00 * P[g] + R01 * P[g + 1] + R02 * P[g + 2]
@@ -110,22 +110,10 @@ def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
                 val, ok = range1(v, P[P_LO + j], P[P_HI + j], rotary)
                 q[i, k, j] = val
                 inside = inside and ok
-            if unreach:
-                w[i, k] = UNREACH
-            elif not inside:
-                w[i, k] = SWE_EXCEED
-            elif singular:
-                w[i, k] = SINGULAR
-            else:
-                w[i, k] = OK
+            w[i, k] = rank(unreach, inside, singular)
 
 
-# targets in any layout, read-only or not; the parameters read-only
-_SIG = types.Tuple((float64[:, :, ::1], int64[:, ::1]))(
-    types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True))
-
-
-@numba.njit(_SIG, cache=True, parallel=True)
+@numba.njit(SOLVER_SIG, cache=True, parallel=True)
 def solve(T: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 2, 4)`` joint
     values [rad, mm], ``w (n, 2)`` warning codes."""

@@ -10,9 +10,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..context import current
+from ..errors import KinematicsError
 from ..robot import Robot
 
-__all__ = ["REACH_TOL", "register_builtin", "single_and_batch"]
+__all__ = ["REACH_TOL", "kernel_params", "put_joint_data", "register_builtin",
+           "single_and_batch", "targets"]
 
 #: Reach tolerance of the closed-form solvers 15, 17 and 19 [mm], one absolute figure for
 #: every robot and description: a target whose wrist centre lies farther than this
@@ -20,6 +22,44 @@ __all__ = ["REACH_TOL", "register_builtin", "single_and_batch"]
 #: Unreach. One that lies beyond by less is solved stretched (Singular) and misses by at
 #: most this much: a tenth of the OK tolerance (1e-6 mm), leaving room for rounding.
 REACH_TOL = 1e-7
+
+_F64 = np.dtype(np.float64)
+
+
+def kernel_params(robot: Robot, key: str, build: Callable[[], NDArray[np.float64]]
+                  ) -> NDArray[np.float64]:
+    """A solver kernel's parameter array of ``robot``, built once (``build()``) and kept
+    in the robot's cache under ``key``: one dictionary look-up a call after that."""
+    P = robot._cache.get(key)
+    if P is None:
+        P = robot.cached(key, build)
+    return P  # type: ignore[no-any-return]
+
+
+def put_joint_data(P: NDArray[np.float64], K: Any, robot: Robot) -> None:
+    """Write the joint data a kernel reads into its parameter array P at the offsets of
+    kernel module K: directions, offsets, DH bias, travel ranges (and rotary flags)."""
+    n = robot.dofs
+    P[K.P_DIR:K.P_DIR + n] = robot.directions
+    P[K.P_OFF:K.P_OFF + n] = robot.offsets
+    P[K.P_BIAS:K.P_BIAS + n] = robot._bias  # type: ignore[attr-defined]
+    P[K.P_LO:K.P_LO + n] = robot.lower
+    P[K.P_HI:K.P_HI + n] = robot.upper
+    if hasattr(K, "P_ROT"):
+        P[K.P_ROT:K.P_ROT + n] = robot.rotary
+    P.setflags(write=False)
+
+
+def targets(robot: Robot, bTt: Any, number: int) -> NDArray[np.float64]:
+    """``bTt`` as float64 ``(N, 4, 4)`` for solver ``number``'s kernel, or a
+    KinematicsError (the kernel reads 4 x 4 entries of every target: the shape is
+    checked here)."""
+    T = bTt if type(bTt) is np.ndarray and bTt.dtype == _F64 else np.asarray(bTt, np.float64)
+    if T.ndim != 3 or T.shape[1] != 4 or T.shape[2] != 4:
+        raise KinematicsError(f"{robot.name}: solver {number} takes targets (N, 4, 4), "
+                              f"got shape {T.shape}")
+    return T
+
 
 BatchSolver = Callable[[Robot, NDArray[np.float64]], tuple[NDArray[np.float64],
                                                             NDArray[np.int64]]]

@@ -33,7 +33,7 @@ from .._kernels import load
 from ..errors import KinematicsError
 from ..frames import EulerOrder, invT, rot
 from ..robot import Robot
-from ._common import REACH_TOL
+from ._common import REACH_TOL, kernel_params, put_joint_data, targets
 
 __all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "solve"]
 
@@ -236,21 +236,13 @@ def _params(robot: Robot) -> Array:
     P[K.P_POST1T:K.P_POST1T + 9] = g.posts[0].T.ravel()
     P[K.P_POST2T:K.P_POST2T + 9] = g.posts[1].T.ravel()
     P[K.P_C3:K.P_C3 + 9] = (g.C @ g.posts[2].T).ravel()
-    P[K.P_DIR:K.P_DIR + 6] = robot.directions
-    P[K.P_OFF:K.P_OFF + 6] = robot.offsets
-    P[K.P_BIAS:K.P_BIAS + 6] = robot._bias  # type: ignore[attr-defined]
-    P[K.P_LO:K.P_LO + 6] = robot.lower
-    P[K.P_HI:K.P_HI + 6] = robot.upper
-    P.setflags(write=False)
+    put_joint_data(P, K, robot)
     return P
 
 
 def params(robot: Robot) -> Array:
     """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    P = robot._cache.get("opw-kernel")
-    if P is None:
-        P = robot.cached("opw-kernel", lambda: _params(robot))
-    return P  # type: ignore[no-any-return]
+    return kernel_params(robot, "opw-kernel", lambda: _params(robot))
 
 
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
@@ -258,18 +250,14 @@ def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
     alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
     P = params(robot)
-    T = bTt if type(bTt) is np.ndarray and bTt.dtype == _F64 else np.asarray(bTt, np.float64)
-    if T.ndim != 3 or T.shape[1] != 4 or T.shape[2] != 4:
-        raise KinematicsError(f"{robot.name}: solver 17 takes targets (N, 4, 4), "
-                              f"got shape {T.shape}")
-    return _kernel()(T, P)  # type: ignore[no-any-return]
+    return _kernel()(targets(robot, bTt, 17), P)  # type: ignore[no-any-return]
 
 
-_F64 = np.dtype(np.float64)
 _solve = None
 
 
 def _kernel():  # type: ignore[no-untyped-def]
+    """The compiled solve (imported once)."""
     global _solve
     if _solve is None:
         _solve = load("opw").solve

@@ -26,7 +26,14 @@ from ..errors import KinematicsError
 from ..frames import invT
 from ..hookspecs import hookimpl
 from ..robot import Robot
-from ._common import REACH_TOL, register_builtin, single_and_batch
+from ._common import (
+    REACH_TOL,
+    kernel_params,
+    put_joint_data,
+    register_builtin,
+    single_and_batch,
+    targets,
+)
 from .opw import GEOM_TOL, _align
 
 __all__ = ["CONFIG_LABELS", "NAME", "NUMBER", "solve"]
@@ -111,36 +118,20 @@ def _params(robot: Robot) -> Array:
     P[K.P_SIGN:K.P_SIGN + 4] = g.signs
     P[K.P_REACH] = REACH_TOL
     P[K.P_TILT] = TILT_TOL
-    P[K.P_DIR:K.P_DIR + 4] = robot.directions
-    P[K.P_OFF:K.P_OFF + 4] = robot.offsets
-    P[K.P_BIAS:K.P_BIAS + 4] = robot._bias  # type: ignore[attr-defined]
-    P[K.P_LO:K.P_LO + 4] = robot.lower
-    P[K.P_HI:K.P_HI + 4] = robot.upper
-    P[K.P_ROT:K.P_ROT + 4] = robot.rotary
-    P.setflags(write=False)
+    put_joint_data(P, K, robot)
     return P
 
 
 def params(robot: Robot) -> Array:
     """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    P = robot._cache.get("scara-kernel")
-    if P is None:
-        P = robot.cached("scara-kernel", lambda: _params(robot))
-    return P  # type: ignore[no-any-return]
+    return kernel_params(robot, "scara-kernel", lambda: _params(robot))
 
 
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """Both configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 2, 4)`` [rad, mm] and ``warnings (N, 2)``. One target is a batch of one."""
     P = params(robot)
-    T = bTt if type(bTt) is np.ndarray and bTt.dtype == _F64 else np.asarray(bTt, np.float64)
-    if T.ndim != 3 or T.shape[1] != 4 or T.shape[2] != 4:
-        raise KinematicsError(f"{robot.name}: solver {NUMBER} takes targets (N, 4, 4), "
-                              f"got shape {T.shape}")
-    return load("scara").solve(T, P)  # type: ignore[no-any-return]
-
-
-_F64 = np.dtype(np.float64)
+    return load("scara").solve(targets(robot, bTt, NUMBER), P)  # type: ignore[no-any-return]
 
 
 inverse, inverse_batch = single_and_batch(solve)
