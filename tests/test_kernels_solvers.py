@@ -140,3 +140,28 @@ def test_random_arms_on_random_stands_round_trip(robot, base, seed):
 def test_random_scaras_on_turned_stands_round_trip(robot, turn, seed):
     base = er.rob_kin_rot(er.ROT_Z, turn) @ robot.base
     _round_trip(robot.replace(base=base), 40, seed, 19)
+
+
+def test_threads_solving_large_batches_at_once_get_the_answers_of_one():
+    import threading
+
+    r = er.load_robot(ROBOTS / "kr125_dh.toml")
+    s = er.load_robot(ROBOTS / "sr6_dh.toml")
+    T = r.forward(np.random.default_rng(3).uniform(-2.0, 2.0, (3000, 6)))
+    U = s.forward(np.random.default_rng(4).uniform([-2, -2, -200, -2], [2, 2, 0, 2],
+                                                   (3000, 4)))
+    want = opw.solve(r, T), scara.solve(s, U)
+    got: list[bool] = []
+
+    def work(k):
+        for _ in range(5):
+            q, w = opw.solve(r, T) if k % 2 else scara.solve(s, U)
+            ref = want[k % 2 == 0]
+            got.append(np.array_equal(q, ref[0]) and np.array_equal(w, ref[1]))
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == [True] * 20

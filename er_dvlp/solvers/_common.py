@@ -3,6 +3,7 @@ tolerances the closed-form solvers share."""
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -13,7 +14,7 @@ from ..context import current
 from ..errors import KinematicsError
 from ..robot import Robot
 
-__all__ = ["REACH_TOL", "kernel_params", "put_joint_data", "register_builtin",
+__all__ = ["REACH_TOL", "kernel_params", "put_joint_data", "register_builtin", "run_kernel",
            "single_and_batch", "targets"]
 
 #: Reach tolerance of the closed-form solvers 15, 17 and 19 [mm], one absolute figure for
@@ -48,6 +49,21 @@ def put_joint_data(P: NDArray[np.float64], K: Any, robot: Robot) -> None:
     if hasattr(K, "P_ROT"):
         P[K.P_ROT:K.P_ROT + n] = robot.rotary
     P.setflags(write=False)
+
+
+_THREADS = threading.Lock()
+
+
+def run_kernel(kernel: Any, T: NDArray[np.float64], P: NDArray[np.float64],
+               parallel_min: int) -> Any:
+    """``kernel(T, P)``; batches large enough to use numba's threads take turns between
+    Python threads: numba's fallback threading layer (workqueue, where neither OpenMP
+    nor TBB is installed) aborts the process when two threads launch parallel work at
+    once. Smaller batches run on the calling thread and never wait."""
+    if T.shape[0] < parallel_min:
+        return kernel(T, P)
+    with _THREADS:
+        return kernel(T, P)
 
 
 def targets(robot: Robot, bTt: Any, number: int) -> NDArray[np.float64]:

@@ -33,7 +33,7 @@ from .._kernels import load
 from ..errors import KinematicsError
 from ..frames import EulerOrder, invT, rot
 from ..robot import Robot
-from ._common import REACH_TOL, kernel_params, put_joint_data, targets
+from ._common import REACH_TOL, kernel_params, put_joint_data, run_kernel, targets
 
 __all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "solve"]
 
@@ -250,15 +250,5 @@ def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
     alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
     P = params(robot)
-    return _kernel()(targets(robot, bTt, 17), P)  # type: ignore[no-any-return]
-
-
-_solve = None
-
-
-def _kernel():  # type: ignore[no-untyped-def]
-    """The compiled solve (imported once)."""
-    global _solve
-    if _solve is None:
-        _solve = load("opw").solve
-    return _solve
+    K = load("opw")
+    return run_kernel(K.solve, targets(robot, bTt, 17), P, K.PARALLEL_MIN)  # type: ignore[no-any-return]

@@ -31,6 +31,7 @@ from ._common import (
     kernel_params,
     put_joint_data,
     register_builtin,
+    run_kernel,
     single_and_batch,
     targets,
 )
@@ -131,7 +132,8 @@ def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """Both configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 2, 4)`` [rad, mm] and ``warnings (N, 2)``. One target is a batch of one."""
     P = params(robot)
-    return load("scara").solve(targets(robot, bTt, NUMBER), P)  # type: ignore[no-any-return]
+    K = load("scara")
+    return run_kernel(K.solve, targets(robot, bTt, NUMBER), P, K.PARALLEL_MIN)  # type: ignore[no-any-return]
 
 
 inverse, inverse_batch = single_and_batch(solve)
