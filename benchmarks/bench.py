@@ -145,16 +145,18 @@ r = er.load_robot({robot!r})
 few = r.forward(np.random.default_rng(0).uniform(-1.0, 1.0, (1000, r.dofs)))
 T = np.tile(few, ({n} // 1000, 1, 1))  # the input, without the temporaries of FK
 m.solve(r, T[:10])
-before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+page = resource.getpagesize()
+with open("/proc/self/statm") as f:
+    now = int(f.read().split()[1]) * page  # resident now [bytes]
 q, w = m.solve(r, T)
-grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
-print(grown * 1024 / (q.nbytes + w.nbytes))
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # peak so far [bytes]
+print((peak - now) / (q.nbytes + w.nbytes))
 """
 
 
 def _peak_ratio(mod: str, robot: str, n: int) -> float:
-    """Growth of the peak resident memory of a fresh process while it solves n targets,
-    over the result's size (Linux: ru_maxrss in KiB)."""
+    """Peak resident memory of a fresh process while it solves n targets, above what it
+    held before, over the result's size (Linux: /proc/self/statm, ru_maxrss in KiB)."""
     code = _PEAK.format(mod=mod, robot=str(ROBOTS / robot), n=n)
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
                          text=True)
