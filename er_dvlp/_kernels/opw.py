@@ -229,9 +229,11 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             # |sin q5| (ZYZ) or |cos q5| (ZYX) below SINGULAR_TOL: sb is that value
             wrist_singular = sb < SINGULAR_TOL
             f5 = -m5 if zyz else math.pi - m5
-            qq[0] = qf[0] = _joint(P, 0, m1)
-            qq[1] = qf[1] = _joint(P, 1, m2)
-            qq[2] = qf[2] = _joint(P, 2, m3)
+            # the arm's joints are the same in both wrist configurations: once
+            qq[0], ok0 = range1(wrap1(_joint(P, 0, m1)), P[P_LO], P[P_HI], True)
+            qq[1], ok1 = range1(wrap1(_joint(P, 1, m2)), P[P_LO + 1], P[P_HI + 1], True)
+            qq[2], ok2 = range1(wrap1(_joint(P, 2, m3)), P[P_LO + 2], P[P_HI + 2], True)
+            arm_inside = ok0 & ok1 & ok2
             qq[3] = _joint(P, 3, m4)
             qq[4] = _joint(P, 4, m5)
             qq[5] = _joint(P, 5, m6)
@@ -245,8 +247,8 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             k_f = k_nf + 1
             if math.sin(qq[4]) < 0.0:
                 k_nf, k_f = k_f, k_nf
-            _put(P, qq, q, w, i, k_nf, unreach, singular)
-            _put(P, qf, q, w, i, k_f, unreach, singular)
+            _put(P, qq, qq, q, w, i, k_nf, arm_inside, unreach, singular)
+            _put(P, qq, qf, q, w, i, k_f, arm_inside, unreach, singular)
 
 
 @numba.njit(cache=True, inline="always")
@@ -256,14 +258,17 @@ def _joint(P: np.ndarray, j: int, mj: float) -> float:
 
 
 @numba.njit(cache=True, inline="always")
-def _put(P: np.ndarray, src: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int,
-         unreach: bool, singular: bool) -> None:
-    """Configuration k of target i: joints wrapped and in range, and its warning."""
-    inside = True
-    for j in range(6):
-        val, ok = range1(wrap1(src[j]), P[P_LO + j], P[P_HI + j], True)
+def _put(P: np.ndarray, arm: np.ndarray, wrist: np.ndarray, q: np.ndarray, w: np.ndarray,
+         i: int, k: int, arm_inside: bool, unreach: bool, singular: bool) -> None:
+    """Configuration k of target i: the arm's joints (wrapped and in range already), the
+    wrist's joints wrapped and in range, and its warning."""
+    inside = arm_inside
+    for j in range(3):
+        q[i, k, j] = arm[j]
+    for j in range(3, 6):
+        val, ok = range1(wrap1(wrist[j]), P[P_LO + j], P[P_HI + j], True)
         q[i, k, j] = val
-        inside = inside and ok
+        inside = inside & ok
     w[i, k] = rank(unreach, inside, singular)
 
 
