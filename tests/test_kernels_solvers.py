@@ -165,3 +165,15 @@ def test_threads_solving_large_batches_at_once_get_the_answers_of_one():
     for t in threads:
         t.join()
     assert got == [True] * 20
+
+
+def test_the_kernels_use_the_documented_tolerances():
+    from er_dvlp._kernels import load
+
+    K, S = load("opw"), load("scara")
+    assert (K.SINGULAR_TOL, K.ELBOW_TOL) == (opw.SINGULAR_TOL, opw.ELBOW_TOL)
+    assert S.ELBOW_TOL == opw.ELBOW_TOL
+    r = er.load_robot(ROBOTS / "sr6_dh.toml")
+    assert scara.params(r)[S.P_REACH] == REACH_TOL == opw.params(
+        er.load_robot(ROBOTS / "kr125_dh.toml"))[K.P_REACH]
+    assert scara.params(r)[S.P_TILT] == scara.TILT_TOL

@@ -26,7 +26,7 @@ __all__ = ["NP", "PARALLEL_MIN", "solve"]
 P_AINV = 0      # A^-1, 3 x 4, row-major: base -> frame A of axis 1
 P_CTIP = 12     # wrist centre in the TIP frame (3)
 P_K = 15        # (C M_tip)^T, 3 x 3 row-major: B = R_t K
-P_C = 24        # wrist change of basis C, 3 x 3 row-major
+P_C = 24        # wrist change of basis C, 3 x 3 row-major (read through P_C3)
 P_P2 = 33       # axis 2 in the arm plane (z, e)
 P_L2V = 35      # axis 2 -> axis 3 (2)
 P_L3V = 37      # axis 3 -> wrist centre (2)
@@ -56,6 +56,7 @@ P_CDELTA = 121  # cos and sin of P_DELTA
 P_SDELTA = 122
 NP = 123        # length of P
 
+#: The Singular rules of er_dvlp.solvers.opw (the same values: tested).
 SINGULAR_TOL = 1e-6
 ELBOW_TOL = 1e-5
 PARALLEL_MIN = 256

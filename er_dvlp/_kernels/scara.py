@@ -39,6 +39,7 @@ P_HI = 54
 P_ROT = 58
 NP = 62
 
+#: The elbow rule of er_dvlp.solvers.opw (the same value: tested).
 ELBOW_TOL = 1e-5
 PARALLEL_MIN = 512
 BLOCK = 128
