@@ -28,7 +28,8 @@ _loaded: dict[str, ModuleType] = {}
 #: Kernel modules compiled together with functions of other modules of this package.
 #: numba checks a cached function only against its own source file, so :func:`load`
 #: drops a module's cache when one of these files is newer than it.
-DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar",), "scara": ("_scalar",)}
+DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar",), "scara": ("_scalar",),
+                                       "numerical": ("chain",)}
 
 
 def _cache_roots() -> list[Path]:
