@@ -206,6 +206,11 @@ def invT(T: ArrayLike) -> Array:
     """Inverse of homogeneous frame(s): ``[R^T, -R^T p]``."""
     if _frame1(T):
         return _hk().inv(T)  # type: ignore[no-any-return]
+    return _inv_frames(T)
+
+
+def _inv_frames(T: ArrayLike) -> Array:
+    """:func:`invT` in numpy (what the solvers' geometry uses: it compiles nothing)."""
     T = _f64(T)
     Rt = np.swapaxes(T[..., :3, :3], -1, -2)
     return _frame_from(Rt, -(Rt @ T[..., :3, 3:4])[..., 0])

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from .._kernels import load
 from ..errors import KinematicsError
-from ..frames import EulerOrder, invT, rot
+from ..frames import EulerOrder, _inv_frames, rot
 from ..robot import Robot
 from ._common import REACH_TOL, kernel_params, put_joint_data, run_kernel, targets
 
@@ -139,7 +139,7 @@ def _geometry(robot: Robot) -> OPWGeometry:
     assert before is not None
     axes = robot._axis  # type: ignore[attr-defined]
     A = before[0] @ _align(int(axes[0]))
-    Ainv = invT(A)
+    Ainv = _inv_frames(A)
     F = Ainv @ before  # (6, 4, 4) frames before each motion, in A
     o = F[:, :3, 3]
     w = np.stack([F[i, :3, int(axes[i])] for i in range(6)])
@@ -158,7 +158,7 @@ def _geometry(robot: Robot) -> OPWGeometry:
     c = _line_point(o[3], w[3], o[4], w[4])
     if max(_dist_to_line(c, o[i], w[i]) for i in (3, 4, 5)) > tol:
         raise _refuse(robot, "axes 4, 5 and 6 do not meet in one point")
-    c_tip = (invT(tipA) @ np.append(c, 1.0))[:3]
+    c_tip = (_inv_frames(tipA) @ np.append(c, 1.0))[:3]
 
     # canonical sign of u: e = u x z points toward the wrist centre at q = 0
     u = w[1] / np.linalg.norm(w[1])
@@ -214,7 +214,7 @@ def _params(robot: Robot) -> Array:
     g = geometry(robot)  # a robot outside the family is refused before any compile
     K = load("opw")
     P = np.zeros(K.NP)
-    P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
+    P[K.P_AINV:K.P_AINV + 12] = _inv_frames(g.A)[:3].ravel()
     P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip
     P[K.P_K:K.P_K + 9] = (g.C @ g.M_tip).T.ravel()
     P[K.P_C:K.P_C + 9] = g.C.ravel()

@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from .._kernels import load
 from ..errors import KinematicsError
-from ..frames import invT
+from ..frames import _inv_frames
 from ..hookspecs import hookimpl
 from ..robot import Robot
 from ._common import (
@@ -84,7 +84,7 @@ def _geometry(robot: Robot) -> ScaraGeometry:
     assert before is not None
     axes = robot._axis  # type: ignore[attr-defined]
     A = before[0] @ _align(int(axes[0]))
-    Ainv = invT(A)
+    Ainv = _inv_frames(A)
     F = Ainv @ before
     w = np.stack([F[i, :3, int(axes[i])] for i in range(4)])
     signs = w[:, 2].copy()
@@ -95,7 +95,7 @@ def _geometry(robot: Robot) -> ScaraGeometry:
     size = float(max(1.0, np.abs(F[:, :3, 3]).max() + np.linalg.norm(tipA[:3, 3])))
     # the wrist point: axis 4 at the TIP's height, fixed in the TIP frame
     c = np.array([o4[0], o4[1], tipA[2, 3]])
-    c_tip = (invT(tipA) @ np.append(c, 1.0))[:3]
+    c_tip = (_inv_frames(tipA) @ np.append(c, 1.0))[:3]
     L1v = F[1, :2, 3] - F[0, :2, 3]
     L2v = c[:2] - F[1, :2, 3]
     if np.hypot(*L1v) < GEOM_TOL * size or np.hypot(*L2v) < GEOM_TOL * size:
@@ -108,7 +108,7 @@ def _params(robot: Robot) -> Array:
     g = geometry(robot)  # a robot outside the family is refused before any compile
     K = load("scara")
     P = np.zeros(K.NP)
-    P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
+    P[K.P_AINV:K.P_AINV + 12] = _inv_frames(g.A)[:3].ravel()
     P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip
     P[K.P_RTIP0:K.P_RTIP0 + 9] = g.R_tip0.ravel()
     P[K.P_L1V:K.P_L1V + 2] = g.L1v
