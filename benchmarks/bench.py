@@ -234,9 +234,9 @@ def bench_start() -> None:
     row("er-dvlp robots (solves nothing: no numba)", f"{t:.2f} s")
     with tempfile.TemporaryDirectory() as tmp:  # an empty numba cache: a fresh install
         env = {**os.environ, "NUMBA_CACHE_DIR": tmp}
-        for what, args in (("ik --kin 17 on the KR 125/2 (kernels opw, helpers)", ik),
-                           ("ik --kin 19 on the SR6 (scara; helpers cached)", sc),
-                           ("ik on the KR 125/2 with its plugin, slot 11 (helpers)", plug)):
+        for what, args in (("ik --kin 17 on the KR 125/2 (kernels chain, host, opw)", ik),
+                           ("ik --kin 19 on the SR6 (scara; the others cached)", sc),
+                           ("ik on the KR 125/2, its plugin (chain, host, helpers)", plug)):
             cold = _run(args, env)
             row(f"first call after install: {what}", f"{cold:.1f} s", "<= 15 s",
                 "yes" if cold <= 15 else "no")
