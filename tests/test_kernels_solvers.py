@@ -177,3 +177,10 @@ def test_the_kernels_use_the_documented_tolerances():
     assert scara.params(r)[S.P_REACH] == REACH_TOL == opw.params(
         er.load_robot(ROBOTS / "kr125_dh.toml"))[K.P_REACH]
     assert scara.params(r)[S.P_TILT] == scara.TILT_TOL
+
+
+def test_built_ins_register_their_configuration_labels():
+    kr = er.Host(ROBOTS / "kr125_standard.toml", entry_points=False)
+    sr = er.Host(ROBOTS / "sr6_dh.toml", entry_points=False)
+    assert kr.entry(17).labels == opw.CONFIG_LABELS == kr.entry(15).labels
+    assert sr.entry(19).labels == scara.CONFIG_LABELS == ("right arm", "left arm")

@@ -14,8 +14,8 @@ from ..context import current
 from ..errors import KinematicsError
 from ..robot import Robot
 
-__all__ = ["REACH_TOL", "kernel_params", "put_joint_data", "register_builtin", "run_kernel",
-           "single_and_batch", "targets"]
+__all__ = ["REACH_TOL", "kernel_params", "put_joint_data", "run_kernel", "single_and_batch",
+           "targets"]
 
 #: Reach tolerance of the closed-form solvers 15, 17 and 19 [mm], one absolute figure for
 #: every robot and description: a target whose wrist centre lies farther than this
@@ -96,15 +96,3 @@ def single_and_batch(solve: BatchSolver) -> tuple[Callable[..., None], Callable[
         return solve(current().robot, T)
 
     return inverse, inverse_batch
-
-
-def register_builtin(register: Any, **entry: Any) -> None:
-    """``register(**entry)`` with the solver's configuration labels (``labels=``) where
-    the registry takes them."""
-    try:
-        register(**entry)
-    except TypeError as exc:  # TODO(lead): drop this fallback once register takes labels=
-        if "labels" not in str(exc):
-            raise
-        entry.pop("labels")
-        register(**entry)

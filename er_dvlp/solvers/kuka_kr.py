@@ -7,7 +7,7 @@ from typing import Any
 
 from ..hookspecs import hookimpl
 from . import opw
-from ._common import register_builtin, single_and_batch
+from ._common import single_and_batch
 
 NUMBER = 17
 NAME = "KUKA KR series"
@@ -18,5 +18,5 @@ inverse, inverse_batch = single_and_batch(opw.solve)
 
 @hookimpl
 def er_register_kinematics(register: Any) -> None:
-    register_builtin(register, slot=NUMBER, name=NAME, inverse=inverse, configs=8,
+    register(slot=NUMBER, name=NAME, inverse=inverse, configs=8,
                      inverse_batch=inverse_batch, labels=CONFIG_LABELS)

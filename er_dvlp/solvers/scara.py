@@ -30,7 +30,6 @@ from ._common import (
     REACH_TOL,
     kernel_params,
     put_joint_data,
-    register_builtin,
     run_kernel,
     single_and_batch,
     targets,
@@ -141,5 +140,5 @@ inverse, inverse_batch = single_and_batch(solve)
 
 @hookimpl
 def er_register_kinematics(register: Any) -> None:
-    register_builtin(register, slot=NUMBER, name=NAME, inverse=inverse, configs=2,
+    register(slot=NUMBER, name=NAME, inverse=inverse, configs=2,
                      inverse_batch=inverse_batch, labels=CONFIG_LABELS)

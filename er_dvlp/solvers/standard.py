@@ -12,7 +12,7 @@ from ..errors import KinematicsError
 from ..hookspecs import hookimpl
 from ..robot import Robot
 from . import opw
-from ._common import register_builtin, single_and_batch
+from ._common import single_and_batch
 
 NUMBER = 15
 NAME = "Standard RRR:RRR"
@@ -35,5 +35,5 @@ inverse, inverse_batch = single_and_batch(solve)
 
 @hookimpl
 def er_register_kinematics(register: Any) -> None:
-    register_builtin(register, slot=NUMBER, name=NAME, inverse=inverse, configs=8,
+    register(slot=NUMBER, name=NAME, inverse=inverse, configs=8,
                      inverse_batch=inverse_batch, labels=CONFIG_LABELS)
