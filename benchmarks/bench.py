@@ -3,13 +3,14 @@
 Sections: fk, host, opw, scara, helpers, plugins, start, numerical, check, peers
 (default: all). Prints one markdown table per section, with the figures that
 docs/performance.md records, and the machine's load (``uptime``) under each title: time
-on a quiet machine. Each figure is the median of several repeats.
+on a quiet machine. Each figure is the median of several repeats. ``--cpu`` times with
+the calling thread's CPU clock instead of the wall clock: on a busy machine that keeps
+the single-thread figures near what a quiet one gives (not for the threaded batches).
 """
 
 from __future__ import annotations
 
 import os
-import resource
 import statistics
 import subprocess
 import sys
@@ -29,15 +30,18 @@ ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ROOT / "tutorial" / "robots"
 
 
+CLOCK = time.perf_counter
+
+
 def timed(f: Callable[[], object], repeat: int = 5, number: int = 1) -> float:
-    """Median seconds of one call of f."""
+    """Median seconds of one call of f (wall clock, or CPU with --cpu)."""
     f()
     out = []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = CLOCK()
         for _ in range(number):
             f()
-        out.append((time.perf_counter() - t) / number)
+        out.append((CLOCK() - t) / number)
     return statistics.median(out)
 
 
@@ -129,13 +133,34 @@ def bench_opw() -> None:
     row("inverse_batch of one target (what the host calls)", f"{tb * 1e6:.2f} us", "~1 us")
     tv = timed(lambda: opw.solve(r, T[:1]), number=5000)
     row("opw.solve with N = 1", f"{tv * 1e6:.2f} us")
+    ratio = _peak_ratio("opw", "kr125_universal.toml", 500_000)
+    row("memory of a batch of 500k, times its result size", f"{ratio:.2f}x", "<= 2x",
+        "yes" if ratio <= 2 else "no")
 
 
-def _peak_mb(f: Callable[[], object]) -> float:
-    """Growth of the process's peak resident memory during f() [MB] (Linux: KiB units)."""
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    f()
-    return (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
+_PEAK = """
+import resource, sys, numpy as np, er_dvlp as er
+from er_dvlp.solvers import {mod} as m
+r = er.load_robot({robot!r})
+few = r.forward(np.random.default_rng(0).uniform(-1.0, 1.0, (1000, r.dofs)))
+T = np.tile(few, ({n} // 1000, 1, 1))  # the input, without the temporaries of FK
+m.solve(r, T[:10])
+page = resource.getpagesize()
+with open("/proc/self/statm") as f:
+    now = int(f.read().split()[1]) * page  # resident now [bytes]
+q, w = m.solve(r, T)
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # peak so far [bytes]
+print((peak - now) / (q.nbytes + w.nbytes))
+"""
+
+
+def _peak_ratio(mod: str, robot: str, n: int) -> float:
+    """Peak resident memory of a fresh process while it solves n targets, above what it
+    held before, over the result's size (Linux: /proc/self/statm, ru_maxrss in KiB)."""
+    code = _PEAK.format(mod=mod, robot=str(ROBOTS / robot), n=n)
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
+                         text=True)
+    return float(out.stdout.split()[-1])
 
 
 def bench_scara() -> None:
@@ -146,10 +171,9 @@ def bench_scara() -> None:
     scara.solve(r, T[:10])
     t = timed(lambda: scara.solve(r, T), repeat=3)
     row("batch of 1 M, poses/s", f"{n / t / 1e6:.2f} M")
-    result_mb = n * 2 * (4 + 1) * 8 / 2**20
-    peak = _peak_mb(lambda: scara.solve(r, T))
-    row("memory of a batch of 1 M / its result size", f"{peak:.0f} MB / {result_mb:.0f} MB",
-        "<= 2x", "yes" if peak <= 2 * result_mb else "no")
+    ratio = _peak_ratio("scara", "sr6_dh.toml", n)
+    row("memory of a batch of 1 M, times its result size", f"{ratio:.2f}x", "<= 2x",
+        "yes" if ratio <= 2 else "no")
     t1 = timed(lambda: scara.solve(r, T[:1]), number=5000)
     row("scara.solve with N = 1", f"{t1 * 1e6:.2f} us")
 
@@ -200,20 +224,29 @@ def _run(args: list[str], env: dict[str, str] | None = None) -> float:
 def bench_start() -> None:
     header("Start-up: process start to first answer (subprocesses)")
     exe = str(Path(sys.executable).with_name("er-dvlp"))
-    ik = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10"]
-    sc = [exe, "ik", "sr6_dh", "--pose", "400", "200", "500", "0", "0", "30"]
+    ik = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10",
+          "--kin", "17"]
+    sc = [exe, "ik", "sr6_dh", "--pose", "400", "200", "500", "0", "0", "30", "--kin", "19"]
+    plug = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10"]
     t = _run([sys.executable, "-c", "import er_dvlp"])
     row("python -c 'import er_dvlp' (no numba)", f"{t:.2f} s")
     t = _run([exe, "robots"])
     row("er-dvlp robots (solves nothing: no numba)", f"{t:.2f} s")
     with tempfile.TemporaryDirectory() as tmp:  # an empty numba cache: a fresh install
         env = {**os.environ, "NUMBA_CACHE_DIR": tmp}
-        cold = _run(ik, env) + _run(sc, env)
-        row("first calls after install: ik on the KR 125/2 + ik on the SR6 (compiles)",
-            f"{cold:.1f} s", "<= 15 s", "yes" if cold <= 15 else "no")
-        warm = min(_run(ik, env) for _ in range(3))
-        row("later: er-dvlp ik on the KR 125/2 (cached kernels)", f"{warm:.2f} s", "<= 1 s",
-            "yes" if warm <= 1 else "no")
+        for what, args in (("ik --kin 17 on the KR 125/2 (kernels chain, host, opw)", ik),
+                           ("ik --kin 19 on the SR6 (scara; the others cached)", sc),
+                           ("ik on the KR 125/2, its plugin (chain, host, helpers)", plug)):
+            cold = _run(args, env)
+            row(f"first call after install: {what}", f"{cold:.1f} s", "<= 15 s",
+                "yes" if cold <= 15 else "no")
+            if args is sc:  # drop the cache again for the plugin's own first call
+                for f in Path(tmp).rglob("*.nb[ic]"):
+                    f.unlink()
+        for what, args in (("ik --kin 17", ik), ("ik with the plugin", plug)):
+            warm = min(_run(args, env) for _ in range(3))
+            row(f"later: er-dvlp {what} on the KR 125/2 (cached)", f"{warm:.2f} s", "<= 1 s",
+                "yes" if warm <= 1 else "no")
 
 
 def bench_numerical() -> None:
@@ -288,6 +321,11 @@ SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "scara": bench
             "numerical": bench_numerical, "check": bench_check, "peers": bench_peers}
 
 if __name__ == "__main__":
-    names = sys.argv[1:] or list(SECTIONS)
+    args = sys.argv[1:]
+    if "--cpu" in args:
+        args.remove("--cpu")
+        CLOCK = time.thread_time
+        print("times: CPU of the calling thread (--cpu)")
+    names = args or list(SECTIONS)
     for n in names:
         SECTIONS[n]()

@@ -16,9 +16,9 @@ import math
 
 import numba
 import numpy as np
-from numba import float64, int64, prange, types
+from numba import prange
 
-from ._scalar import GIMBAL_EPS, range1, sssa_cs, wrap1
+from ._scalar import GIMBAL_EPS, SOLVER_SIG, range1, rank, sssa_cs, wrap1
 
 __all__ = ["NP", "PARALLEL_MIN", "solve"]
 
@@ -26,7 +26,7 @@ __all__ = ["NP", "PARALLEL_MIN", "solve"]
 P_AINV = 0      # A^-1, 3 x 4, row-major: base -> frame A of axis 1
 P_CTIP = 12     # wrist centre in the TIP frame (3)
 P_K = 15        # (C M_tip)^T, 3 x 3 row-major: B = R_t K
-P_C = 24        # wrist change of basis C, 3 x 3 row-major
+P_C = 24        # wrist change of basis C, 3 x 3 row-major (read through P_C3)
 P_P2 = 33       # axis 2 in the arm plane (z, e)
 P_L2V = 35      # axis 2 -> axis 3 (2)
 P_L3V = 37      # axis 3 -> wrist centre (2)
@@ -56,9 +56,9 @@ P_CDELTA = 121  # cos and sin of P_DELTA
 P_SDELTA = 122
 NP = 123        # length of P
 
+#: The Singular rules of er_dvlp.solvers.opw (the same values: tested).
 SINGULAR_TOL = 1e-6
 ELBOW_TOL = 1e-5
-OK, UNREACH, SINGULAR, SWE_EXCEED = 0, 1, 2, 3
 PARALLEL_MIN = 256
 BLOCK = 64
 
@@ -230,9 +230,11 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             # |sin q5| (ZYZ) or |cos q5| (ZYX) below SINGULAR_TOL: sb is that value
             wrist_singular = sb < SINGULAR_TOL
             f5 = -m5 if zyz else math.pi - m5
-            qq[0] = qf[0] = _joint(P, 0, m1)
-            qq[1] = qf[1] = _joint(P, 1, m2)
-            qq[2] = qf[2] = _joint(P, 2, m3)
+            # the arm's joints are the same in both wrist configurations: once
+            qq[0], ok0 = range1(wrap1(_joint(P, 0, m1)), P[P_LO], P[P_HI], True)
+            qq[1], ok1 = range1(wrap1(_joint(P, 1, m2)), P[P_LO + 1], P[P_HI + 1], True)
+            qq[2], ok2 = range1(wrap1(_joint(P, 2, m3)), P[P_LO + 2], P[P_HI + 2], True)
+            arm_inside = ok0 & ok1 & ok2
             qq[3] = _joint(P, 3, m4)
             qq[4] = _joint(P, 4, m5)
             qq[5] = _joint(P, 5, m6)
@@ -246,8 +248,8 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             k_f = k_nf + 1
             if math.sin(qq[4]) < 0.0:
                 k_nf, k_f = k_f, k_nf
-            _put(P, qq, q, w, i, k_nf, unreach, singular)
-            _put(P, qf, q, w, i, k_f, unreach, singular)
+            _put(P, qq, qq, q, w, i, k_nf, arm_inside, unreach, singular)
+            _put(P, qq, qf, q, w, i, k_f, arm_inside, unreach, singular)
 
 
 @numba.njit(cache=True, inline="always")
@@ -257,30 +259,21 @@ def _joint(P: np.ndarray, j: int, mj: float) -> float:
 
 
 @numba.njit(cache=True, inline="always")
-def _put(P: np.ndarray, src: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int,
-         unreach: bool, singular: bool) -> None:
-    """Configuration k of target i: joints wrapped and in range, and its warning."""
-    inside = True
-    for j in range(6):
-        val, ok = range1(wrap1(src[j]), P[P_LO + j], P[P_HI + j], True)
+def _put(P: np.ndarray, arm: np.ndarray, wrist: np.ndarray, q: np.ndarray, w: np.ndarray,
+         i: int, k: int, arm_inside: bool, unreach: bool, singular: bool) -> None:
+    """Configuration k of target i: the arm's joints (wrapped and in range already), the
+    wrist's joints wrapped and in range, and its warning."""
+    inside = arm_inside
+    for j in range(3):
+        q[i, k, j] = arm[j]
+    for j in range(3, 6):
+        val, ok = range1(wrap1(wrist[j]), P[P_LO + j], P[P_HI + j], True)
         q[i, k, j] = val
-        inside = inside and ok
-    if unreach:
-        w[i, k] = UNREACH
-    elif not inside:
-        w[i, k] = SWE_EXCEED
-    elif singular:
-        w[i, k] = SINGULAR
-    else:
-        w[i, k] = OK
+        inside = inside & ok
+    w[i, k] = rank(unreach, inside, singular)
 
 
-# targets in any layout, read-only or not; the parameters read-only
-_SIG = types.Tuple((float64[:, :, ::1], int64[:, ::1]))(
-    types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True))
-
-
-@numba.njit(_SIG, cache=True, parallel=True)
+@numba.njit(SOLVER_SIG, cache=True, parallel=True)
 def solve(T: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 8, 6)`` joint
     values [rad], ``w (n, 8)`` warning codes."""

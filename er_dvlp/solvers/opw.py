@@ -31,9 +31,9 @@ from numpy.typing import NDArray
 
 from .._kernels import load
 from ..errors import KinematicsError
-from ..frames import EulerOrder, invT, rot
+from ..frames import EulerOrder, _inv_frames, rot
 from ..robot import Robot
-from ._common import REACH_TOL
+from ._common import REACH_TOL, kernel_params, put_joint_data, run_kernel, targets
 
 __all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "solve"]
 
@@ -139,7 +139,7 @@ def _geometry(robot: Robot) -> OPWGeometry:
     assert before is not None
     axes = robot._axis  # type: ignore[attr-defined]
     A = before[0] @ _align(int(axes[0]))
-    Ainv = invT(A)
+    Ainv = _inv_frames(A)
     F = Ainv @ before  # (6, 4, 4) frames before each motion, in A
     o = F[:, :3, 3]
     w = np.stack([F[i, :3, int(axes[i])] for i in range(6)])
@@ -158,7 +158,7 @@ def _geometry(robot: Robot) -> OPWGeometry:
     c = _line_point(o[3], w[3], o[4], w[4])
     if max(_dist_to_line(c, o[i], w[i]) for i in (3, 4, 5)) > tol:
         raise _refuse(robot, "axes 4, 5 and 6 do not meet in one point")
-    c_tip = (invT(tipA) @ np.append(c, 1.0))[:3]
+    c_tip = (_inv_frames(tipA) @ np.append(c, 1.0))[:3]
 
     # canonical sign of u: e = u x z points toward the wrist centre at q = 0
     u = w[1] / np.linalg.norm(w[1])
@@ -214,7 +214,7 @@ def _params(robot: Robot) -> Array:
     g = geometry(robot)  # a robot outside the family is refused before any compile
     K = load("opw")
     P = np.zeros(K.NP)
-    P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
+    P[K.P_AINV:K.P_AINV + 12] = _inv_frames(g.A)[:3].ravel()
     P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip
     P[K.P_K:K.P_K + 9] = (g.C @ g.M_tip).T.ravel()
     P[K.P_C:K.P_C + 9] = g.C.ravel()
@@ -236,28 +236,19 @@ def _params(robot: Robot) -> Array:
     P[K.P_POST1T:K.P_POST1T + 9] = g.posts[0].T.ravel()
     P[K.P_POST2T:K.P_POST2T + 9] = g.posts[1].T.ravel()
     P[K.P_C3:K.P_C3 + 9] = (g.C @ g.posts[2].T).ravel()
-    P[K.P_DIR:K.P_DIR + 6] = robot.directions
-    P[K.P_OFF:K.P_OFF + 6] = robot.offsets
-    P[K.P_BIAS:K.P_BIAS + 6] = robot._bias  # type: ignore[attr-defined]
-    P[K.P_LO:K.P_LO + 6] = robot.lower
-    P[K.P_HI:K.P_HI + 6] = robot.upper
-    P.setflags(write=False)
+    put_joint_data(P, K, robot)
     return P
 
 
 def params(robot: Robot) -> Array:
     """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    return robot.cached("opw-kernel", lambda: _params(robot))  # type: ignore[no-any-return]
+    return kernel_params(robot, "opw-kernel", lambda: _params(robot))
 
 
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """All 8 configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
     alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
-    T = np.asarray(bTt, dtype=np.float64)
-    if T.ndim != 3 or T.shape[1:] != (4, 4):
-        raise KinematicsError(f"{robot.name}: solver 17 takes targets (N, 4, 4), "
-                              f"got shape {T.shape}")
-    return load("opw").solve(T, params(robot))  # type: ignore[no-any-return]
-
-
+    P = params(robot)
+    K = load("opw")
+    return run_kernel(K.solve, targets(robot, bTt, 17), P, K.PARALLEL_MIN)  # type: ignore[no-any-return]

@@ -23,10 +23,17 @@ from numpy.typing import NDArray
 
 from .._kernels import load
 from ..errors import KinematicsError
-from ..frames import invT
+from ..frames import _inv_frames
 from ..hookspecs import hookimpl
 from ..robot import Robot
-from ._common import REACH_TOL, register_builtin, single_and_batch
+from ._common import (
+    REACH_TOL,
+    kernel_params,
+    put_joint_data,
+    run_kernel,
+    single_and_batch,
+    targets,
+)
 from .opw import GEOM_TOL, _align
 
 __all__ = ["CONFIG_LABELS", "NAME", "NUMBER", "solve"]
@@ -76,7 +83,7 @@ def _geometry(robot: Robot) -> ScaraGeometry:
     assert before is not None
     axes = robot._axis  # type: ignore[attr-defined]
     A = before[0] @ _align(int(axes[0]))
-    Ainv = invT(A)
+    Ainv = _inv_frames(A)
     F = Ainv @ before
     w = np.stack([F[i, :3, int(axes[i])] for i in range(4)])
     signs = w[:, 2].copy()
@@ -87,7 +94,7 @@ def _geometry(robot: Robot) -> ScaraGeometry:
     size = float(max(1.0, np.abs(F[:, :3, 3]).max() + np.linalg.norm(tipA[:3, 3])))
     # the wrist point: axis 4 at the TIP's height, fixed in the TIP frame
     c = np.array([o4[0], o4[1], tipA[2, 3]])
-    c_tip = (invT(tipA) @ np.append(c, 1.0))[:3]
+    c_tip = (_inv_frames(tipA) @ np.append(c, 1.0))[:3]
     L1v = F[1, :2, 3] - F[0, :2, 3]
     L2v = c[:2] - F[1, :2, 3]
     if np.hypot(*L1v) < GEOM_TOL * size or np.hypot(*L2v) < GEOM_TOL * size:
@@ -100,7 +107,7 @@ def _params(robot: Robot) -> Array:
     g = geometry(robot)  # a robot outside the family is refused before any compile
     K = load("scara")
     P = np.zeros(K.NP)
-    P[K.P_AINV:K.P_AINV + 12] = invT(g.A)[:3].ravel()
+    P[K.P_AINV:K.P_AINV + 12] = _inv_frames(g.A)[:3].ravel()
     P[K.P_CTIP:K.P_CTIP + 3] = g.c_tip
     P[K.P_RTIP0:K.P_RTIP0 + 9] = g.R_tip0.ravel()
     P[K.P_L1V:K.P_L1V + 2] = g.L1v
@@ -111,29 +118,21 @@ def _params(robot: Robot) -> Array:
     P[K.P_SIGN:K.P_SIGN + 4] = g.signs
     P[K.P_REACH] = REACH_TOL
     P[K.P_TILT] = TILT_TOL
-    P[K.P_DIR:K.P_DIR + 4] = robot.directions
-    P[K.P_OFF:K.P_OFF + 4] = robot.offsets
-    P[K.P_BIAS:K.P_BIAS + 4] = robot._bias  # type: ignore[attr-defined]
-    P[K.P_LO:K.P_LO + 4] = robot.lower
-    P[K.P_HI:K.P_HI + 4] = robot.upper
-    P[K.P_ROT:K.P_ROT + 4] = robot.rotary
-    P.setflags(write=False)
+    put_joint_data(P, K, robot)
     return P
 
 
 def params(robot: Robot) -> Array:
     """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    return robot.cached("scara-kernel", lambda: _params(robot))  # type: ignore[no-any-return]
+    return kernel_params(robot, "scara-kernel", lambda: _params(robot))
 
 
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """Both configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 2, 4)`` [rad, mm] and ``warnings (N, 2)``. One target is a batch of one."""
-    T = np.asarray(bTt, dtype=np.float64)
-    if T.ndim != 3 or T.shape[1:] != (4, 4):
-        raise KinematicsError(f"{robot.name}: solver {NUMBER} takes targets (N, 4, 4), "
-                              f"got shape {T.shape}")
-    return load("scara").solve(T, params(robot))  # type: ignore[no-any-return]
+    P = params(robot)
+    K = load("scara")
+    return run_kernel(K.solve, targets(robot, bTt, NUMBER), P, K.PARALLEL_MIN)  # type: ignore[no-any-return]
 
 
 inverse, inverse_batch = single_and_batch(solve)
@@ -141,5 +140,5 @@ inverse, inverse_batch = single_and_batch(solve)
 
 @hookimpl
 def er_register_kinematics(register: Any) -> None:
-    register_builtin(register, slot=NUMBER, name=NAME, inverse=inverse, configs=2,
+    register(slot=NUMBER, name=NAME, inverse=inverse, configs=2,
                      inverse_batch=inverse_batch, labels=CONFIG_LABELS)
