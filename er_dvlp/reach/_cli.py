@@ -142,12 +142,12 @@ def cmd_reach(args: argparse.Namespace) -> int:
                         entry_points=False if args.no_entry_points else None,
                         count_singular=args.count_singular, layer=args.layer,
                         client=client, progress=_Bar(args.quiet))
+        dt = time.perf_counter() - t0
     finally:
         if client is not None:
             client.close()
         if cluster is not None:
             cluster.close()
-    dt = time.perf_counter() - t0
     m.save(out)
     pairs = grid.size * len(orientations)
     nx, ny, nz = grid.shape
