@@ -290,3 +290,10 @@ def test_slice_picture(tmp_path):
     assert yellow.mean() > 0.05  # fully reached voxels (viridis 1.0) fill much of the slice
     with pytest.raises(ReachError, match="outside"):
         reach.save_slice(m, "z", 2000, tmp_path / "t.png")
+    with pytest.raises(ReachError, match="no second layer"):
+        reach.save_slice(m, "z", 1200, tmp_path / "t.png", layer=True)
+    lm = compute_map(KR125, grid, reach.cone("-z", 30 * er.RAD, 4), number=17,
+                     layer="manipulability")
+    img = plt.imread(reach.save_slice(lm, "z", 1200, tmp_path / "l.png", layer=True))[..., :3]
+    grey = (np.abs(img - 0xDD / 255).max(axis=2) < 0.02).mean()  # unreached voxels
+    assert 0.02 < grey < 0.5 and np.abs(img - plt.imread(out)[..., :3]).mean() > 0.01

@@ -59,6 +59,8 @@ def add_commands(sub: Any) -> None:
     s.add_argument("--slice", required=True, metavar="AXIS=MM",
                    help="the grid plane to draw, e.g. z=1200")
     s.add_argument("--config", type=int, help="colour by this configuration alone")
+    s.add_argument("--layer", action="store_true",
+                   help="colour by the map's second layer (manipulability or limits)")
     s.add_argument("-o", required=True, metavar="FILE.png", help="picture to write")
     s.set_defaults(func=cmd_reach_show)
 
@@ -174,7 +176,7 @@ def cmd_reach_show(args: argparse.Namespace) -> int:
     if args.config is not None and not 0 <= args.config < len(m.config_labels):
         raise ReachError(f"--config {args.config}: the map has configurations "
                          f"0..{len(m.config_labels) - 1}")
-    save_slice(m, axis, v, out, config=args.config)
+    save_slice(m, axis, v, out, config=args.config, layer=args.layer)
     print(f"{m!r}")
     for line in summary(m).lines():
         print(line)

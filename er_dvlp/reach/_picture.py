@@ -13,7 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from ..plot import _mpl
-from ._result import ReachMap
+from ._grid import ReachError
+from ._result import LAYERS, ReachMap
 from ._summary import summary
 
 __all__ = ["save_slice"]
@@ -22,33 +23,45 @@ _OTHER = {"x": ("y", "z"), "y": ("x", "z"), "z": ("x", "y")}
 
 
 def save_slice(m: ReachMap, axis: str, value: float, path: str | Path, *,
-               config: int | None = None, title: str | None = None) -> Path:
+               config: int | None = None, layer: bool = False,
+               title: str | None = None) -> Path:
     """Draw the grid plane ``axis = value`` [mm] (nearest plane) of ``m`` to ``path`` (PNG).
 
-    ``config``: colour by that configuration's fraction instead of any configuration's.
+    ``config``: colour by that configuration's fraction instead of any configuration's;
+    ``layer``: colour by the map's second layer (its own range; needs one).
     """
     plt = _mpl()
     i = m.index(axis, value)
     u, v = _OTHER[axis]
-    f = m.reached(config)
+    if layer and m.layer is None:
+        raise ReachError("this map has no second layer; compute it with --layer "
+                         "manipulability or --layer limits")
+    f = m.layer if layer and m.layer is not None else m.reached(config)
     sl = np.take(f, i, axis="xyz".index(axis))  # (nu, nv)
     au, av = getattr(m, u), getattr(m, v)
     h = 0.5 * m.step
     extent = (au[0] - h, au[-1] + h, av[0] - h, av[-1] + h)
     cmap = plt.get_cmap("viridis").with_extremes(bad="#dddddd")
     fig, ax = plt.subplots(figsize=(7.2, 6.0), dpi=100)
-    img = ax.imshow(np.ma.masked_equal(sl.T, 0.0), origin="lower", extent=extent,
-                    cmap=cmap, vmin=0.0, vmax=1.0, interpolation="nearest")
+    if layer:
+        shown = np.ma.masked_invalid(sl.T)
+        lo, hi = (float(shown.min()), float(shown.max())) if shown.count() else (0.0, 1.0)
+        label = f"best {m.layer_name} of the reached pairs ({LAYERS[m.layer_name or '']})"
+    else:
+        shown, lo, hi = np.ma.masked_equal(sl.T, 0.0), 0.0, 1.0
+        label = "fraction of orientations reached" + (
+            f" ({m.config_labels[config]})" if config is not None else "")
+    img = ax.imshow(shown, origin="lower", extent=extent, cmap=cmap, vmin=lo, vmax=hi,
+                    interpolation="nearest")
     cb = fig.colorbar(img, ax=ax, shrink=0.85)
-    cb.set_label("fraction of orientations reached" + (f" ({m.config_labels[config]})"
-                                                      if config is not None else ""))
+    cb.set_label(label, fontsize=8 if layer else 10)
     base = np.asarray(m.base)[:3, 3]
     bu, bv, bw = base["xyz".index(u)], base["xyz".index(v)], base["xyz".index(axis)]
     plane = float(getattr(m, axis)[i])
     ax.plot([bu], [bv], marker="P", markersize=13, color="#c62828", markeredgecolor="white",
             linestyle="none", label=f"robot base (bT0 origin, {axis} = {bw:g} mm)")
     s = summary(m)
-    if s.cube_centre_mm is not None and config is None:
+    if s.cube_centre_mm is not None and config is None and not layer:
         c = dict(zip("xyz", s.cube_centre_mm, strict=True))
         half = 0.5 * s.cube_side_mm
         if abs(c[axis] - plane) <= half:
