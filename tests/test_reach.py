@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from conftest import ROBOTS
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import er_dvlp as er
 from er_dvlp import reach
@@ -297,3 +299,32 @@ def test_slice_picture(tmp_path):
     img = plt.imread(reach.save_slice(lm, "z", 1200, tmp_path / "l.png", layer=True))[..., :3]
     grey = (np.abs(img - 0xDD / 255).max(axis=2) < 0.02).mean()  # unreached voxels
     assert 0.02 < grey < 0.5 and np.abs(img - plt.imread(out)[..., :3]).mean() > 0.01
+
+
+def test_progress_counts_every_pair_once():
+    grid = Grid.box([0, 2000, -500, 500, 0, 1500], 250)
+    ori = reach.uniform(5)
+    seen = []
+    compute_map(KR125, grid, ori, number=17, block_pairs=100,
+                progress=lambda done, total: seen.append((done, total)))
+    done = [d for d, _ in seen]
+    assert {t for _, t in seen} == {grid.size * 5}
+    assert done == sorted(done) and done[-1] == grid.size * 5
+    assert len(seen) == len(grid.blocks(100 // 5))
+
+
+@settings(max_examples=15, deadline=None)
+@given(x0=st.integers(-7, 7), y0=st.integers(-7, 7), z0=st.integers(3, 6),
+       n=st.tuples(st.integers(1, 3), st.integers(1, 3), st.integers(1, 2)),
+       turn=st.floats(-np.pi, np.pi), tilt=st.sampled_from([0.0, 1e-3, 0.5]))
+def test_sr6_map_equals_brute_force_on_any_box(x0, y0, z0, n, turn, tilt):
+    step = 97.0
+    bounds = [x0 * step, (x0 + n[0] - 1) * step, y0 * step, (y0 + n[1] - 1) * step,
+              z0 * step, (z0 + n[2] - 1) * step]
+    grid = Grid.box(bounds, step)
+    ori = reach.OrientationSet.custom(np.concatenate(
+        [reach.fixed(turn, 0.0, 0.0).rotations, reach.fixed(turn, tilt, 0.0).rotations]))
+    m = compute_map(SR6, grid, ori, number=19, block_pairs=3)
+    f, c, _ = brute_force(SR6, grid, ori, 19)
+    np.testing.assert_array_equal(m.fraction, f)
+    np.testing.assert_array_equal(m.counts, c)
