@@ -77,3 +77,20 @@ def test_reach_show_bad_input_exits_2(tmp_path, capsys):
                  str(tmp_path / "s.png")]) == 2
     assert main(["reach", "kr125_dh", *BOX, "-o", str(tmp_path / "m.csv")]) == 2
     np.testing.assert_equal(len(capsys.readouterr().err.strip().splitlines()), 2)
+
+
+def test_json_summaries(tmp_path, capsys):
+    import json
+
+    out = tmp_path / "map.npz"
+    assert main(["reach", "kr125_dh", *BOX, "--orientations", "uniform:3", "--kin", "17",
+                 "-o", str(out), "--quiet", "--json"]) == 0
+    a = json.loads(capsys.readouterr().out)
+    s = reach.summary(reach.load_map(out))
+    assert a["pairs"] == 60 * 3 and a["shape"] == [4, 3, 5] and a["number"] == 17
+    assert a["summary"]["reached"] == s.reached and a["map"] == str(out)
+    pytest.importorskip("matplotlib")
+    assert main(["reach-show", str(out), "--slice", "y=0", "-o", str(tmp_path / "s.png"),
+                 "--json"]) == 0
+    b = json.loads(capsys.readouterr().out)
+    assert b["summary"] == a["summary"] and b["slice"] == {"y": 0.0}

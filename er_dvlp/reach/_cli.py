@@ -7,17 +7,18 @@ summary to standard output. Bad input raises :class:`ReachError` (the CLI exits 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
-from .._format import open_robot
+from .._format import emit_json, open_robot
 from ._compute import compute_map
 from ._grid import Grid, ReachError
 from ._orient import parse_orientations
 from ._picture import save_slice
-from ._result import LAYERS, load_map
+from ._result import LAYERS, ReachMap, load_map
 from ._summary import summary
 
 __all__ = ["add_commands"]
@@ -52,6 +53,7 @@ def add_commands(sub: Any) -> None:
     s.add_argument("--force", action="store_true", help="accept a box of very many voxels")
     s.add_argument("--quiet", action="store_true", help="no progress bar")
     add_plugin_options(s)
+    s.add_argument("--json", action="store_true", help="the summary as one JSON object")
     s.set_defaults(func=cmd_reach)
 
     s = sub.add_parser("reach-show", help="picture of a slice of a reachability map")
@@ -62,6 +64,7 @@ def add_commands(sub: Any) -> None:
     s.add_argument("--layer", action="store_true",
                    help="colour by the map's second layer (manipulability or limits)")
     s.add_argument("-o", required=True, metavar="FILE.png", help="picture to write")
+    s.add_argument("--json", action="store_true", help="the summary as one JSON object")
     s.set_defaults(func=cmd_reach_show)
 
 
@@ -129,6 +132,13 @@ def _client(address: str) -> tuple[Any, Any]:
                          "`dask worker ADDRESS`") from None
 
 
+def _json(m: ReachMap, path: Path) -> dict[str, Any]:
+    return {"robot": m.robot, "number": m.number, "sub_id": m.sub_id, "solver": m.solver,
+            "shape": list(m.shape), "step_mm": m.step, "orientations": m.orientations.spec,
+            "count": len(m.orientations), "config_labels": list(m.config_labels),
+            "map": str(path), "summary": dataclasses.asdict(summary(m))}
+
+
 def cmd_reach(args: argparse.Namespace) -> int:
     grid = Grid.box(args.box, args.step, force=args.force)
     orientations = parse_orientations(args.orientations)
@@ -153,6 +163,9 @@ def cmd_reach(args: argparse.Namespace) -> int:
     m.save(out)
     pairs = grid.size * len(orientations)
     nx, ny, nz = grid.shape
+    if args.json:
+        emit_json({**_json(m, out), "pairs": pairs, "seconds": dt})
+        return 0
     print(f"{m.robot}: slot {m.number} ({m.solver}), {nx} x {ny} x {nz} voxels at "
           f"{grid.step:g} mm x {len(orientations)} orientations ({orientations.spec})")
     print(f"{pairs} target-orientation pairs in {dt:.1f} s ({pairs / dt:,.0f} per second)")
@@ -177,6 +190,9 @@ def cmd_reach_show(args: argparse.Namespace) -> int:
         raise ReachError(f"--config {args.config}: the map has configurations "
                          f"0..{len(m.config_labels) - 1}")
     save_slice(m, axis, v, out, config=args.config, layer=args.layer)
+    if args.json:
+        emit_json({**_json(m, Path(args.map)), "picture": str(out), "slice": {axis: v}})
+        return 0
     print(f"{m!r}")
     for line in summary(m).lines():
         print(line)
