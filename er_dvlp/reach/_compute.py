@@ -99,8 +99,10 @@ def solve_block(job: Job, start: int, stop: int
     if job.count_singular:
         good |= w == int(Warn.SINGULAR)
     fraction = np.count_nonzero(good.any(axis=2), axis=1) / m
-    counts = np.stack([np.count_nonzero(w == c, axis=1) for c in _CODES],
-                      axis=-1).astype(np.uint16)
+    k, cfg = len(_CODES), job.configs  # one bincount of (voxel, config, code) for all codes
+    cell = (np.arange(v)[:, None, None] * cfg + np.arange(cfg)) * k + w
+    counts = np.bincount(cell.ravel(), minlength=v * cfg * k).reshape(v, cfg, k)
+    counts = counts.astype(np.uint16)
     layer = None
     if job.layer is not None:
         q = res.q.reshape(v, m, job.configs, -1)
