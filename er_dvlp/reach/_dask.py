@@ -66,4 +66,4 @@ def local_cluster(n_workers: int = 2) -> Any:
         raise ReachError(f"a local cluster needs >= 1 worker, got {n_workers}")
     with dask.config.set(NO_TRIM):
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                            dashboard_address=None)
+                            dashboard_address=":0")  # any free port: no clash
