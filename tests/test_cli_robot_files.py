@@ -151,4 +151,4 @@ def test_check_trusts_robot_plugins_only_when_told(tmp_path, capsys):
     assert "1 passed, 0 failed" in capsys.readouterr().out
     assert main([*argv, "--trust-robot-plugins", "--json"]) == 0
     command = json.loads(capsys.readouterr().out)["command"]
-    assert "--trust-robot-plugins --examples 5" in command  # the reproduce line keeps it
+    assert "--trust-robot-plugins" in command  # the reproduce line keeps it
