@@ -4,6 +4,7 @@ Ctrl-C is "interrupted" and 130; a bug of er_dvlp is still one message."""
 from __future__ import annotations
 
 import json
+import re
 import warnings
 
 import pytest
@@ -16,6 +17,12 @@ POSE = ["1500", "300", "1600", "20", "60", "10"]
 Q6 = ["0", "-20", "30", "0", "45", "0"]
 
 
+def messages(err: str) -> list[str]:
+    """The lines of standard error but the one-time notes of kernel compilation."""
+    return [x for x in err.strip().splitlines()
+            if not re.match(r"er-dvlp: (compiling kernels, once|kernels \w+ compiled in)", x)]
+
+
 def one_error(capsys, code: int, argv: list[str]) -> str:
     """Run ``argv``; assert exit ``code`` and one line on stderr, no traceback; return it."""
     with warnings.catch_warnings(record=True) as caught:
@@ -25,7 +32,7 @@ def one_error(capsys, code: int, argv: list[str]) -> str:
     assert got == code, cap.err
     assert "Traceback" not in cap.err and "Warning" not in cap.err, cap.err
     assert not [w for w in caught if issubclass(w.category, RuntimeWarning)]
-    lines = cap.err.strip().splitlines()
+    lines = messages(cap.err)
     assert len(lines) == 1, cap.err
     assert lines[0].startswith("er-dvlp: ")
     return lines[0]
@@ -181,7 +188,7 @@ def test_main_turns_every_exception_into_one_message(monkeypatch, capsys, exc, c
 def test_broken_pipe_is_quiet(monkeypatch, capsys):
     monkeypatch.setattr(cli, "cmd_robots", _raise(BrokenPipeError()))
     assert main(["robots"]) == 0
-    assert capsys.readouterr().err == ""
+    assert messages(capsys.readouterr().err) == []
 
 
 @pytest.mark.parametrize("argv, kind", [
@@ -194,7 +201,7 @@ def test_json_errors_are_one_object_on_stdout_and_the_message_on_stderr(capsys, 
     cap = capsys.readouterr()
     out = json.loads(cap.out)
     assert set(out) == {"error", "kind"} and out["kind"] == kind
-    assert cap.err.strip() == f"er-dvlp: error: {out['error']}"
+    assert messages(cap.err) == [f"er-dvlp: error: {out['error']}"]
 
 
 def test_json_interrupt(monkeypatch, capsys):
@@ -212,5 +219,5 @@ def test_a_python_warning_is_one_line(monkeypatch, capsys):
 
     monkeypatch.setattr(cli, "cmd_robots", cmd)
     assert main(["robots"]) == 0
-    assert capsys.readouterr().err == (
-        "er-dvlp: warning: axis 2 is 4583 deg beyond its range: degrees passed as radians?\n")
+    assert messages(capsys.readouterr().err) == [
+        "er-dvlp: warning: axis 2 is 4583 deg beyond its range: degrees passed as radians?"]

@@ -11,6 +11,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from test_cli_errors import messages
 
 import er_dvlp as er
 from er_dvlp import _format
@@ -185,12 +186,12 @@ def test_progress_quiet_writes_nothing():
 def test_tutorial_run_shows_progress_on_stderr_when_it_takes_long(monkeypatch, capsys):
     monkeypatch.setattr(_format.Progress, "delay", 0.0)
     assert main(["tutorial", "run", "scara-dh", "04"]) == 0
-    cap = capsys.readouterr()
-    assert cap.err.startswith("tutorial scara-dh 04: sample targets (")
-    assert cap.err.count("\n") == 1 and "targets)" in cap.err
+    lines = messages(capsys.readouterr().err)
+    assert len(lines) == 1 and lines[0].startswith("tutorial scara-dh 04: sample targets (")
+    assert lines[0].endswith(" targets)")
     monkeypatch.setattr(_format.Progress, "delay", 3600.0)
     assert main(["tutorial", "run", "scara-dh", "04"]) == 0
-    assert capsys.readouterr().err == ""
+    assert messages(capsys.readouterr().err) == []
 
 
 def test_ik_holds_the_numerical_solver_to_its_own_tolerance(capsys):

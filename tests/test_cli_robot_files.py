@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import ROBOTS
+from test_cli_errors import messages
 
 import er_dvlp as er
 from er_dvlp.cli import main
@@ -22,7 +23,7 @@ NAME = "KR 125/2 tutorial: DH_3_Ax"
 def _err(capsys) -> str:
     cap = capsys.readouterr()
     assert "Traceback" not in cap.err
-    lines = cap.err.strip().splitlines()
+    lines = messages(cap.err)
     assert len(lines) == 1 and lines[0].startswith("er-dvlp: error: "), cap.err
     return lines[0]
 

@@ -9,6 +9,7 @@ import pytest
 from conftest import ROBOTS
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from test_cli_errors import messages
 
 import er_dvlp as er
 from er_dvlp import tutorial as tut
@@ -256,7 +257,7 @@ def test_your_version_on_another_slot_is_a_clear_error(tmp_path, capsys):
     assert main(["tutorial", "run", "kuka-dh", "08", "--plugins", str(mine)]) == 2
     err = capsys.readouterr().err
     assert "registers slot(s) [5]" in err and "runs on slot 11" in err
-    assert err.count("\n") == 1 and "Traceback" not in err
+    assert len(messages(err)) == 1 and "Traceback" not in err
 
 
 def test_the_message_window_is_printed_under_the_target_it_belongs_to():
