@@ -10,8 +10,6 @@ import argparse
 import os
 from pathlib import Path
 
-import numpy as np
-
 from ._format import UsageError, finite_float, joints_to_internal
 from .cli import TOL_MM, add_plugin_options, make_host, parse_pose, robot_of
 
@@ -53,60 +51,32 @@ def cmd_configs(args: argparse.Namespace) -> int:
 
 
 def cmd_trace(args: argparse.Namespace) -> int:
-    from .plot import save_trace, trace_steps
+    from .plot import save_trace
 
     robot = robot_of(args, args.file)
     host = make_host(args, robot)
     out = _out(args.o)
     if args.steps < 1 or args.passes < 1:
         raise UsageError(f"--steps {args.steps} --passes {args.passes}: both must be >= 1")
-    q0 = joints_to_internal(robot, args.q, "--q")
-    host.move_to(q0)
-    start = host.forward_tcp(q0)
+    host.move_to(joints_to_internal(robot, args.q, "--q"))
     tr = host.jog_tcp(*args.jog, frame=args.frame, steps=args.steps, passes=args.passes,
-                      number=args.kin)
-    # the commanded points come with the trace (TraceResult.targets); a host without them:
-    # the same line rebuilt here
-    commanded = None if hasattr(tr, "targets") else _commanded_points(start, args)
-    C, P = trace_steps(tr, commanded)
-    ok = np.isfinite(P[:, 0])
-    dev = np.linalg.norm(P[ok] - C[ok], axis=1)
-    worst = float(dev.max()) if len(dev) else float("nan")
-    failed = len(C) - len(dev)
-    passed = failed == 0 and worst <= args.tol_mm
-    path = save_trace(host, tr, out, commanded=commanded)
-    head = f"configuration {tr.config}: {len(dev)} of {len(C)} steps reached"
-    figures = (f"deviation {worst:.3e} mm (largest distance from a commanded point), "
-               f"straightness {_straightness(start[:3, 3], C, P[ok]):.3e} mm, drift "
-               f"{dev[-1] if len(dev) else worst:.3e} mm (at the last step reached)")
-    if passed:
+                      number=args.kin, tol=args.tol_mm)
+    path = save_trace(host, tr, out)
+    steps = len(tr.targets) - 1  # rows: the start, then every step
+    head = f"configuration {tr.config}: {steps - len(tr.failed)} of {steps} steps reached"
+    figures = (f"deviation {tr.deviation:.3e} mm (largest distance from a commanded point), "
+               f"straightness {tr.straightness:.3e} mm, drift {tr.drift:.3e} mm (at the last "
+               "step reached)")
+    if tr.passed:
         print(f"passed: {head}, {figures}")
     else:
-        why = [f"{failed} steps not reached"] if failed else []
-        if len(dev) and worst > args.tol_mm:
-            why.append(f"off the commanded line by up to {worst:.3e} mm > {args.tol_mm:g} mm")
+        why = [f"{len(tr.failed)} steps not reached"] if tr.failed else []
+        if tr.deviation > args.tol_mm:
+            why.append(f"off the commanded line by up to {tr.deviation:.3e} mm > "
+                       f"{args.tol_mm:g} mm")
         print(f"FAILED: {', '.join(why)}; {head}, {figures}")
     print(f"wrote {path}")
-    return 0 if passed else 1
-
-
-def _straightness(start: np.ndarray, C: np.ndarray, P: np.ndarray) -> float:
-    """Largest distance [mm] of the reached points ``P`` from the commanded line, the line
-    through ``start`` and the commanded point farthest from it."""
-    far = C[int(np.argmax(np.linalg.norm(C - start, axis=1)))] - start
-    u = far / (np.linalg.norm(far) or 1.0)
-    rel = P - start
-    return float(np.linalg.norm(rel - (rel @ u)[:, None] * u, axis=1).max()) if len(P) else \
-        float("nan")
-
-
-def _commanded_points(start_tcp: np.ndarray, args: argparse.Namespace) -> np.ndarray:
-    """(M, 3) the commanded TCP point of every step of ``jog_tcp`` [mm]."""
-    d = np.asarray(args.jog, dtype=np.float64)
-    offset = d if args.frame == "world" else start_tcp[:3, :3] @ d
-    s = np.linspace(0.0, 1.0, args.steps + 1)[1:]
-    path = s if args.passes == 1 else np.tile(np.concatenate([s, 1.0 - s]), args.passes)
-    return start_tcp[:3, 3] + path[:, None] * offset
+    return 0 if tr.passed else 1
 
 
 def add_view_options(s: argparse.ArgumentParser) -> None:

@@ -179,48 +179,29 @@ def save_configs(host: Host, bTt: ArrayLike, path: str | Path, number: int | Non
     return out
 
 
-def trace_steps(trace: TraceResult, commanded: ArrayLike | None = None
-                ) -> tuple[Array, Array]:
+def trace_steps(trace: TraceResult) -> tuple[Array, Array]:
     """``(C, P)``: the commanded and the reached TCP point [mm] of each of the ``n`` steps
     of a jog, both ``(n, 3)``, the start not counted; ``P`` is NaN where a step was not
-    reached. The commanded points are ``trace.targets`` (rows: the start, then each step),
-    or for a trace without them ``commanded``, ``(n, 3)`` one row per step."""
-    P = np.asarray(trace.points, dtype=np.float64).reshape(-1, 3)
-    failed = sorted(set(trace.failed))
-    if hasattr(trace, "targets"):  # rows are the start and every step; failed are rows
-        C = np.asarray(trace.targets if commanded is None else commanded,
-                       dtype=np.float64).reshape(-1, 3)
-        if len(C) != len(P):
-            raise ErDvlpError(f"the trace has {len(P)} rows but {len(C)} commanded points")
-        P = P.copy()
-        P[failed] = np.nan
-        return C[1:], P[1:]
-    if commanded is None:
-        raise ErDvlpError("the commanded points of the jog are needed: pass commanded=, the "
-                          "(n, 3) TCP point of every step [mm]")
-    C = np.asarray(commanded, dtype=np.float64).reshape(-1, 3)
-    out = np.full_like(C, np.nan)  # the start, then the reached steps only; failed are steps
-    ok = [i for i in range(len(C)) if i not in set(failed)]
-    out[ok] = P[1:1 + len(ok)]
-    return C, out
+    reached (``trace.targets`` and ``trace.points`` have the start as their first row)."""
+    P = np.asarray(trace.points, dtype=np.float64).reshape(-1, 3).copy()
+    P[list(trace.failed)] = np.nan
+    return np.asarray(trace.targets, dtype=np.float64).reshape(-1, 3)[1:], P[1:]
 
 
-def trace_deviation(trace: TraceResult, commanded: ArrayLike | None = None) -> Array:
+def trace_deviation(trace: TraceResult) -> Array:
     """``(n,)`` distance [mm] of each step's reached TCP point from its commanded point,
-    NaN for a step not reached (see :func:`trace_steps`)."""
-    C, P = trace_steps(trace, commanded)
+    NaN for a step not reached."""
+    C, P = trace_steps(trace)
     return np.linalg.norm(P - C, axis=1)
 
 
 def save_trace(host: Host, trace: TraceResult, path: str | Path, *,
-               commanded: ArrayLike | None = None, title: str | None = None, dpi: int = 100
-               ) -> Path:
+               title: str | None = None, dpi: int = 100) -> Path:
     """The TCP trace of a jog in 3-D, with the robot at its last reached pose, the
     commanded line dashed and a red cross at each commanded point not reached; beside it,
-    the distance of each step's TCP from its commanded point (``commanded``: see
-    :func:`trace_steps`)."""
+    the distance of each step's TCP from its commanded point."""
     plt = _mpl()
-    C, P = trace_steps(trace, commanded)
+    C, P = trace_steps(trace)
     dev = np.linalg.norm(P - C, axis=1)
     missed = ~np.isfinite(dev)
     start = np.asarray(trace.points, dtype=np.float64)[:1]

@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 from test_cli_errors import messages
 
-import er_dvlp as er
 from er_dvlp import _format
 from er_dvlp._format import Progress, emit_json, json_safe
 from er_dvlp.cli import main
@@ -95,23 +94,18 @@ def test_emit_json_writes_null_for_every_non_finite_number(capsys):
 plt = pytest.importorskip("matplotlib.pyplot")
 
 
-def test_trace_steps_reads_the_trace_with_and_without_its_commanded_points():
+def test_trace_steps_pairs_each_step_with_its_commanded_point():
     from er_dvlp.plot import trace_deviation, trace_steps
 
     nan = [np.nan] * 3
     C = [[1.0, 0, 0], [2.0, 0, 0], [3.0, 0, 0]]  # three steps from the start (0, 0, 0)
-    # without targets: the start, then the reached steps only; failed are step indices
-    old = SimpleNamespace(points=[[0.0, 0, 0], [1.0, 0, 0], [3.0, 0.5, 0]], failed=(1,))
-    # with targets: rows are the start and every step (NaN where failed); failed are rows
-    new = SimpleNamespace(points=[[0.0, 0, 0], [1.0, 0, 0], nan, [3.0, 0.5, 0]], failed=(2,),
-                          targets=[[0.0, 0, 0], *C])
-    for trace, commanded in ((old, C), (new, None)):
-        c, p = trace_steps(trace, commanded)
-        np.testing.assert_array_equal(c, C)
-        np.testing.assert_array_equal(p, [[1.0, 0, 0], nan, [3.0, 0.5, 0]])
-        np.testing.assert_array_equal(trace_deviation(trace, commanded), [0.0, np.nan, 0.5])
-    with pytest.raises(er.ErDvlpError, match="commanded points"):
-        trace_steps(old)
+    # rows: the start and every step (NaN where failed); failed are rows
+    trace = SimpleNamespace(points=[[0.0, 0, 0], [1.0, 0, 0], nan, [3.0, 0.5, 0]],
+                            failed=(2,), targets=[[0.0, 0, 0], *C])
+    c, p = trace_steps(trace)
+    np.testing.assert_array_equal(c, C)
+    np.testing.assert_array_equal(p, [[1.0, 0, 0], nan, [3.0, 0.5, 0]])
+    np.testing.assert_array_equal(trace_deviation(trace), [0.0, np.nan, 0.5])
 
 
 def _red_crosses(png: Path) -> float:
