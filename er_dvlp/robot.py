@@ -1,4 +1,4 @@
-"""The robot model, its TOML loader and forward kinematics for the three descriptions.
+"""The robot model, its TOML loader and forward kinematics for every description.
 
 Units: the robot file is in mm and degrees; a :class:`Robot` holds mm and radians.
 Joint value q (what users and inverse kinematics see) and model value theta are
@@ -9,7 +9,8 @@ added on top of theta.
 Every description is reduced to one chain form: start at ``base @ pre`` (``pre`` a
 constant frame, the identity for today's descriptions), then joint i contributes
 ``Motion_i(m_i) @ Post_i`` with ``m_i = theta_i + bias_i``, where ``Motion_i`` is a
-rotation or translation about x, y or z and ``Post_i`` is constant. The forward
+rotation or translation about x, y or z and ``Post_i`` is constant; ``pre`` is
+:func:`_pre_frame` (identity except for ``mdh`` and ``chain``). The forward
 kinematics, link frames and Jacobian run in one compiled kernel on these arrays
 (er_dvlp/_kernels/chain.py, numba imported on first use).
 """
@@ -31,11 +32,11 @@ from ._kernels import load
 from .errors import FrameError, KinematicsError, RobotFileError
 from .frames import RAD, rob_kin_rot, trans, xyzabc_to_frame
 
-__all__ = ["DHParams", "InverseSelection", "Joint", "Robot", "load_robot"]
+__all__ = ["DHParams", "DHTable", "InverseSelection", "Joint", "Robot", "load_robot"]
 
 Array = NDArray[np.float64]
 _F64 = np.dtype(np.float64)
-Kinematics = Literal["standard", "dh", "universal", "plugin"]
+Kinematics = Literal["standard", "dh", "mdh", "universal", "chain", "plugin"]
 MOTIONS = ("Rx", "Ry", "Rz", "Tx", "Ty", "Tz")
 STANDARD_MOTIONS = ("Rz", "Ry", "Ry", "Rz", "Ry", "Rz")
 STANDARD_KEYS = ("l1x", "l1y", "l1z", "l2x", "l2y", "l2z", "l3x", "l3y", "l3z", "l5z")
@@ -43,7 +44,11 @@ STANDARD_KEYS = ("l1x", "l1y", "l1z", "l2x", "l2y", "l2z", "l3x", "l3y", "l3z", 
 
 @dataclass(frozen=True)
 class DHParams:
-    """One row of ``inq_rob_dh_activ()``: theta and alfa in rad, d and a in mm."""
+    """One row of ``inq_rob_dh_activ()`` as written: theta and alfa in rad, d and a in mm.
+
+    In a ``dh`` table (standard) a and alfa lead from joint i to joint i+1; in an ``mdh``
+    table (Craig) row i holds a_{i-1} and alpha_{i-1}, which lead from joint i-1 to joint i.
+    """
 
     type: Literal["R", "T"]
     theta: float
@@ -56,14 +61,32 @@ class DHParams:
         return self.alfa
 
 
+class DHTable(tuple):  # type: ignore[type-arg]
+    """The rows of ``inq_rob_dh_activ()`` (a tuple of :class:`DHParams`) and
+    ``.convention``: ``"dh"`` (standard) or ``"mdh"`` (modified, Craig)."""
+
+    convention: str
+
+    def __new__(cls, rows: Sequence[DHParams], convention: str) -> DHTable:
+        t = super().__new__(cls, rows)
+        t.convention = convention
+        return t
+
+
 @dataclass(frozen=True)
 class Joint:
     """One axis of a robot.
 
-    ``motion`` is the chain motion ("Rx" .. "Tz"; a DH joint moves about/along z).
-    ``x, y, z`` are universal lengths [mm] (zero for DH), ``dh`` the DH row (None
-    otherwise). ``offset`` [rad or mm], ``direction`` +-1 and ``range`` (lo, hi)
-    [rad or mm, joint values] as in the robot file.
+    ``motion`` is the chain motion ("Rx" .. "Tz"; DH, MDH and chain joints move
+    about/along z). ``x, y, z`` are universal lengths [mm] (zero otherwise), ``dh`` the DH
+    or MDH row as written (None otherwise). ``offset`` [rad or mm], ``direction`` +-1 and
+    ``range`` (lo, hi) [rad or mm, joint values] as in the robot file.
+
+    A ``chain`` joint (the URDF model) has ``origin``, the 4x4 frame [mm] from the previous
+    joint's frame (the robot base for joint 1) to this joint's frame, fixed joints before it
+    folded in, and ``unit``, its axis (unit vector) in that frame. ``post`` is the constant
+    frame after the motion for the descriptions where it depends on the next row (``mdh``,
+    ``chain``); the loader and ``er_dvlp.formats`` fill it (``with_posts``).
     """
 
     motion: str
@@ -74,6 +97,9 @@ class Joint:
     offset: float = 0.0
     direction: int = 1
     range: tuple[float, float] = (-math.inf, math.inf)
+    origin: Array | None = field(default=None, compare=False)
+    unit: tuple[float, float, float] | None = None
+    post: Array | None = field(default=None, compare=False, repr=False)
 
     @property
     def rotary(self) -> bool:
@@ -306,16 +332,18 @@ class Robot:
         zs = np.array([j.z for j in self.joints])
         return xs, ys, zs
 
-    def dh_table(self) -> tuple[DHParams, ...]:
-        """The DH rows (``inq_rob_dh_activ()``)."""
-        if self.kinematics != "dh":
+    def dh_table(self) -> DHTable:
+        """The DH or MDH rows as written (``inq_rob_dh_activ()``), with ``.convention``
+        ``"dh"`` or ``"mdh"``."""
+        if self.kinematics not in ("dh", "mdh"):
             raise RobotFileError(
                 self.path or self.name, "kinematics",
-                f"the robot is described as {self.kinematics!r}, not 'dh'; "
-                "inq_rob_dh_activ() exists only for DH robots; read inq_achs_length() "
-                "and inq_achs_offsets1/2() instead",
+                f"the robot is described as {self.kinematics!r}, not 'dh' or 'mdh'; "
+                "inq_rob_dh_activ() exists only for DH and MDH robots; read "
+                "inq_achs_length() and inq_achs_offsets1/2() instead (universal), or "
+                "convert it (er-dvlp convert FILE --to dh)",
             )
-        return tuple(j.dh for j in self.joints)  # type: ignore[misc]
+        return DHTable([j.dh for j in self.joints], self.kinematics)  # type: ignore[misc]
 
     # --- construction -------------------------------------------------------------
     @classmethod
@@ -334,9 +362,19 @@ class Robot:
 
 
 def _pre_frame(robot: Robot) -> Array:
-    """The constant frame between the base and the first motion (chain form): identity
-    for the standard, dh and universal descriptions."""
-    return np.eye(4)
+    """The constant frame between bT0 and joint 1's motion: Rx(alpha_0) Tx(a_0) of an MDH
+    table's first row, origin_1 @ A_1 of a chain (A_1 turns z onto joint 1's axis),
+    identity for the other descriptions."""
+    if not robot.joints or robot.kinematics not in ("mdh", "chain"):
+        return np.eye(4)
+    if any(j.post is None for j in robot.joints):
+        raise KinematicsError(
+            f"{robot.name}: the joints of a {robot.kinematics!r} robot need their constant "
+            "frames: build them with er_dvlp.formats.with_posts(kinematics, joints, tip) "
+            "or load the robot from a file")
+    from .formats._chain import pre_frame
+
+    return pre_frame(robot.kinematics, robot.joints[0])
 
 
 def _pack_chain(start: Array, axes: NDArray[np.int64], rotary: NDArray[np.bool_],
@@ -360,6 +398,8 @@ def _pack_chain(start: Array, axes: NDArray[np.int64], rotary: NDArray[np.bool_]
 
 
 def _post_frame(j: Joint) -> Array:
+    if j.post is not None:  # mdh and chain: it depends on the next row
+        return np.array(j.post, dtype=np.float64)
     if j.dh is not None:
         d = j.dh
         rest = rob_kin_rot(0, d.alfa)
@@ -373,8 +413,12 @@ def _post_frame(j: Joint) -> Array:
 # --- loader ---------------------------------------------------------------------------
 
 
-def load_robot(path: str | Path, *, allow_outside_plugins: bool = False) -> Robot:
-    """Read a robot file (TOML, UTF-8). Raises :class:`RobotFileError` naming file and field.
+def load_robot(path: str | Path, *, allow_outside_plugins: bool = False,
+               **options: Any) -> Robot:
+    """Read a robot file: TOML (UTF-8), or by its suffix a URDF (``.urdf``; options
+    ``base_link``, ``tip_link``, see :func:`er_dvlp.formats.load_urdf`) or a ROS-Industrial
+    OPW parameter file (``.yaml``/``.yml``). Raises :class:`RobotFileError` naming file and
+    field.
 
     The file's ``plugins`` entries must lie inside the file's own folder (relative paths
     such as ``"my_kin.py"`` or ``"plugins/"``); an absolute path or one that leaves the
@@ -386,6 +430,12 @@ def load_robot(path: str | Path, *, allow_outside_plugins: bool = False) -> Robo
         raise RobotFileError(repr(path), None, "a robot file is given by its path (a str or "
                              f"pathlib.Path), got {type(path).__name__}")
     p = Path(path)
+    if p.suffix.lower() in (".urdf", ".yaml", ".yml"):
+        from .formats import load_file
+
+        return load_file(p, **options)
+    if options:
+        raise RobotFileError(p, None, f"options {sorted(options)} apply only to URDF files")
     try:
         raw = p.read_bytes()
     except FileNotFoundError:
@@ -531,9 +581,10 @@ def _parse(data: Mapping[str, Any], path: Path | None, *,
     top.only(TOP_KEYS)
     name = top.string("name")
     kin = top.string("kinematics")
-    if kin not in ("standard", "dh", "universal", "plugin"):
+    if kin not in ("standard", "dh", "mdh", "universal", "chain", "plugin"):
         raise top.err("kinematics", f"unknown description {kin!r}; use 'standard', 'dh', "
-                      "'universal' (or 'plugin' for a forward kinematics from a plugin)")
+                      "'mdh', 'universal', 'chain' (or 'plugin' for a forward kinematics "
+                      "from a plugin)")
     description = top.string("description", "")
 
     inverse = None
@@ -595,9 +646,20 @@ def _parse(data: Mapping[str, Any], path: Path | None, *,
                       f"this one is {kin!r}")
 
     joints = []
+    fixed = np.eye(4)  # chain: fixed joints since the last moving one
     for i, table in enumerate(raw_joints):
         r = _Reader(where, f"joints[{i}]", table)
-        if kin == "standard":
+        axis_u = origin = None
+        if kin == "chain":
+            from .formats._chain import read_chain_joint
+
+            fixed, origin, axis_u = read_chain_joint(r, fixed, common)
+            if origin is None:  # a fixed joint
+                continue
+            motion = "Rz" if r.table.get("type", "R") == "R" else "Tz"
+            x = y = z = 0.0
+            dh = None
+        elif kin == "standard":
             r.only(common)
             motion = STANDARD_MOTIONS[i]
             x, y, z = lens[i]
@@ -610,7 +672,7 @@ def _parse(data: Mapping[str, Any], path: Path | None, *,
                             f"{', '.join(MOTIONS)}")
             x, y, z = r.number("x", 0.0), r.number("y", 0.0), r.number("z", 0.0)
             dh = None
-        elif kin == "dh":
+        elif kin in ("dh", "mdh"):
             r.only(("type", "theta", "d", "a", "alpha", *common))
             jt = r.string("type", "R")
             if jt not in ("R", "T"):
@@ -638,7 +700,14 @@ def _parse(data: Mapping[str, Any], path: Path | None, *,
             if lo_d > hi_d:
                 raise r.err("range", f"min {lo_d:g} is greater than max {hi_d:g}")
             lo, hi = lo_d * unit, hi_d * unit
-        joints.append(Joint(motion, x, y, z, dh, offset, direction, (lo, hi)))
+        joints.append(Joint(motion, x, y, z, dh, offset, direction, (lo, hi), origin,
+                            axis_u))  # type: ignore[arg-type]
+    if kin == "chain" and not joints:
+        raise top.err("joints", "a chain needs at least one 'R' or 'T' joint")
+    if kin in ("mdh", "chain"):
+        from .formats._chain import with_posts
+
+        joints = list(with_posts(kin, joints, fixed))
 
     numerical: dict[str, Any] = {}
     num = top.sub("numerical")
