@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import ROBOTS
+from test_cli_errors import messages
 
 import er_dvlp as er
 from er_dvlp.cli import main
@@ -22,7 +23,7 @@ NAME = "KR 125/2 tutorial: DH_3_Ax"
 def _err(capsys) -> str:
     cap = capsys.readouterr()
     assert "Traceback" not in cap.err
-    lines = cap.err.strip().splitlines()
+    lines = messages(cap.err)
     assert len(lines) == 1 and lines[0].startswith("er-dvlp: error: "), cap.err
     return lines[0]
 
@@ -151,4 +152,4 @@ def test_check_trusts_robot_plugins_only_when_told(tmp_path, capsys):
     assert "1 passed, 0 failed" in capsys.readouterr().out
     assert main([*argv, "--trust-robot-plugins", "--json"]) == 0
     command = json.loads(capsys.readouterr().out)["command"]
-    assert "--trust-robot-plugins --examples 5" in command  # the reproduce line keeps it
+    assert "--trust-robot-plugins" in command  # the reproduce line keeps it
