@@ -1,0 +1,134 @@
+"""The tolerance policy of the conformance kit (docs/testing.md, "Tolerance policy").
+
+Away from the bands below, an OK configuration must reproduce its target within
+``Tolerance.mm`` / ``Tolerance.rad``. Near a singular configuration, near a travel
+limit and at the workspace boundary, floating point makes several answers right; there
+the kit accepts each of them, and says so when a miss inside a band is still too big.
+``Tolerance(strict=True)`` (``er-dvlp check --strict``) turns the bands off.
+
+Units: mm and rad; "size" is the arm's size in mm (1 + the TIP's distance from the base
+at q = 0), the scale of every length bound here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "LIMIT_BAND_MM",
+    "LIMIT_BAND_RAD",
+    "SINGULAR_BAND",
+    "SQRT_EPS",
+    "Tolerance",
+    "limit_axes",
+    "near_limit",
+    "ok_allowance",
+    "scaled_jacobian",
+    "singularity",
+    "size",
+]
+
+Array = NDArray[np.float64]
+
+SQRT_EPS = math.sqrt(float(np.finfo(np.float64).eps))  # 1.49e-8
+#: smallest singular value of the scaled Jacobian, relative to its largest, below which
+#: a configuration counts as near a singularity
+SINGULAR_BAND = 1e-6
+#: distance of a joint from a travel limit [rad, mm] inside which OK and SWE Exceed are
+#: both right
+LIMIT_BAND_RAD = 1e-9
+LIMIT_BAND_MM = 1e-6
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How close is close enough: pose [mm, rad], TCP trace [mm], joint step [rad].
+
+    ``strict``: no bands (the tight tolerance everywhere, SWE Exceed exactly at the
+    limit, Unreach never excused)."""
+
+    mm: float = 1e-6
+    rad: float = 1e-6
+    trace_mm: float = 1e-5
+    step_rad: float = 0.2
+    strict: bool = False
+
+
+def size(host: Any) -> float:
+    """The arm's size [mm]: 1 + |TIP(q = 0) - base|, cached per robot."""
+    r = host.robot
+    return float(r.cached("conformance-size", lambda: 1.0 + float(np.linalg.norm(
+        host.forward(np.zeros(r.dofs))[:3, 3] - r.base[:3, 3]))))
+
+
+def scaled_jacobian(host: Any, q: Array) -> Array | None:
+    """The Jacobian ``(..., rows, dofs)`` rows the robot controls, made unit-free by its
+    size (linear rows / size, linear joints' columns * size); None for a plugin robot
+    (no description to differentiate)."""
+    r = host.robot
+    if r.kinematics == "plugin":
+        return None
+    rows: Any = {3: [0, 1, 2], 4: [0, 1, 2, 5]}.get(r.dofs, slice(None))
+    s = size(host)
+    J = np.array(r.jacobian(q))
+    J[..., :3, :] /= s
+    J[..., :, ~r.rotary] *= s
+    return J[..., rows, :]
+
+
+def singularity(host: Any, q: Array) -> Array:
+    """Smallest over largest singular value of the scaled Jacobian at ``q (..., dofs)``:
+    0 at a singular configuration, order 1 far from one (1.0 for plugin robots)."""
+    J = scaled_jacobian(host, q)
+    if J is None:
+        return np.ones(np.shape(q)[:-1])
+    sv = np.linalg.svd(J, compute_uv=False)
+    return sv[..., -1] / np.maximum(sv[..., 0], 1e-300)
+
+
+def limit_axes(robot: Any, q: Array) -> list[int]:
+    """Axes of ``q`` within the limit band of a travel limit (either side)."""
+    band = np.where(robot.rotary, LIMIT_BAND_RAD, LIMIT_BAND_MM)
+    near = (np.abs(q - robot.lower) <= band) | (np.abs(q - robot.upper) <= band)
+    return [int(i) for i in np.flatnonzero(near)]
+
+
+def near_limit(robot: Any, q: Array) -> bool:
+    return bool(limit_axes(robot, q))
+
+
+def ok_allowance(host: Any, tol: Tolerance, *qs: Array | None) -> tuple[float, float, str]:
+    """The miss ``(mm, rad, band)`` an OK configuration may have when it (or the joints
+    that made the target) lies at ``qs``: the tolerance, or, near a singularity,
+    sqrt(eps) times the arm's size (``band`` names it, "" when none applies)."""
+    if tol.strict:
+        return tol.mm, tol.rad, ""
+    for q in qs:
+        if q is not None and np.all(np.isfinite(q)) and \
+                float(singularity(host, q)) < SINGULAR_BAND:
+            return (max(tol.mm, SQRT_EPS * size(host)), max(tol.rad, 10 * SQRT_EPS),
+                    "singular")
+    return tol.mm, tol.rad, ""
+
+
+def singular_hint(host: Any, q: Array | None) -> str:
+    """What to do about a miss at a singular configuration ``q``: names the joint that
+    makes it singular when one does (the Jacobian column nearest the null space)."""
+    if q is None or host.robot.kinematics == "plugin":
+        return ""
+    J = scaled_jacobian(host, q)
+    assert J is not None
+    _, sv, vt = np.linalg.svd(J)
+    v = np.abs(vt[-1])
+    axis = int(np.argmax(v))
+    deg = math.degrees(float(q[axis])) if host.robot.rotary[axis] else float(q[axis])
+    return (f"the configuration is at a singularity (smallest relative singular value "
+            f"{sv[-1] / max(sv[0], 1e-300):.1e}, mostly axis {axis + 1} = {deg:.6g}): "
+            "inside the singular band an OK may miss by sqrt(eps) * size = "
+            f"{SQRT_EPS * size(host):.2g} mm; this miss is bigger. Compute angles there "
+            "with atan2 (not acos/asin), or flag the configuration WARN_SINGULAR")

@@ -1,0 +1,168 @@
+"""Corpus of correct plugins: a UR-type arm (non-spherical wrist, 8 configurations).
+
+For ``tutorial/robots/ur5_dh.toml`` (any arm of the DH form alpha = 90, 0, 0, 90, -90, 0
+deg with a1 = a4 = a5 = a6 = 0). One closed-form solution written seven ways, one slot
+each; the conformance kit must pass every one of them (tests/test_conformance_corpus.py):
+
+- slot 2 (a): returned pairs, wrist angle q5 from atan2(|s5|, c5)
+- slot 3 (b): the textbook wrist q5 = acos((p16z - d4) / d6)
+- slot 4 (c): EASY-ROB buffers (inq_q / inq_warnings), Unreach joints left unset
+- slot 5 (d): NaN joints for Unreach configurations
+- slot 6 (e): another fixed configuration order
+- slot 7 (f): a wider Singular band (1e-6)
+- slot 8 (g): joints wrapped to the other +-360 representative inside the range
+
+Units: mm and rad. The configuration bits: shoulder (q1), wrist (sign of q5), elbow (q3).
+"""
+
+import math
+
+import numpy as np
+
+import er_dvlp as er
+
+#: |sin| of an angle below which the solution is one of infinitely many (Singular).
+SINGULAR_TOL = 1e-9
+#: slack of the reach checks (cos or sin of an angle beyond +-1 by rounding only)
+REACH_SLACK = 1e-9
+LABELS = ["shoulder left, wrist up, elbow up", "shoulder left, wrist up, elbow down",
+          "shoulder left, wrist down, elbow up", "shoulder left, wrist down, elbow down",
+          "shoulder right, wrist up, elbow up", "shoulder right, wrist up, elbow down",
+          "shoulder right, wrist down, elbow up", "shoulder right, wrist down, elbow down"]
+
+
+def _dh(theta, d, a, alpha):
+    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+    return np.array([[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st],
+                     [0.0, sa, ca, d], [0.0, 0.0, 0.0, 1.0]])
+
+
+def _clip(c):
+    """cos/sin of an angle: None beyond the reach slack, else clipped to [-1, 1]."""
+    if not abs(c) <= 1.0 + REACH_SLACK:
+        return None
+    return max(-1.0, min(1.0, c))
+
+
+def solve(bTt, wrist="atan2", singular_tol=SINGULAR_TOL):
+    """The 8 DH angle vectors (or None) and warnings, in configuration order."""
+    dh = er.inq_rob_dh_activ()
+    d1, a2, a3, d4, d5, d6 = dh[0].d, dh[1].a, dh[2].a, dh[3].d, dh[4].d, dh[5].d
+    T = np.linalg.solve(er.inq_bT0(), bTt)
+    p05 = T[:3, 3] - d6 * T[:3, 2]
+    r = math.hypot(p05[0], p05[1])
+    out = []
+    for k in range(8):
+        s_sh, s_wr, s_el = (1 if k < 4 else -1), (1 if k % 4 < 2 else -1), \
+            (1 if k % 2 == 0 else -1)
+        c = _clip(d4 / r) if r > 0 else None
+        if c is None:
+            out.append((None, er.WARN_UNREACH))
+            continue
+        warning = er.WARN_OK
+        th1 = math.atan2(p05[1], p05[0]) + math.pi / 2 + s_sh * math.acos(c)
+        if r * math.sqrt(max(0.0, 1 - c * c)) < singular_tol * (abs(a2) + abs(a3)):
+            warning = er.WARN_SINGULAR  # the wrist point on the shoulder's cylinder
+        T16 = np.linalg.solve(_dh(th1, d1, 0.0, dh[0].alfa), T)
+        c5 = _clip((T16[2, 3] - d4) / d6)
+        if c5 is None:
+            out.append((None, er.WARN_UNREACH))
+            continue
+        if wrist == "acos":
+            th5 = s_wr * math.acos(c5)
+        else:
+            th5 = s_wr * math.atan2(math.sqrt(max(0.0, 1 - c5 * c5)), c5)
+        s5 = math.sin(th5)
+        if abs(s5) < singular_tol:
+            th6 = 0.0  # one of infinitely many: q6 + q234 is fixed
+            warning = er.WARN_SINGULAR
+        else:
+            th6 = math.atan2(-T16[2, 1] / s5, T16[2, 0] / s5)
+        T14 = T16 @ np.linalg.inv(_dh(th6, d6, 0.0, dh[5].alfa)) \
+            @ np.linalg.inv(_dh(th5, d5, 0.0, dh[4].alfa))
+        th234 = math.atan2(T14[1, 0], T14[0, 0])
+        x, y = T14[0, 3], T14[1, 3]  # origin 4 in frame 1: a2, a3 in the plane
+        c3 = _clip((x * x + y * y - a2 * a2 - a3 * a3) / (2 * a2 * a3))
+        if c3 is None:
+            out.append((None, er.WARN_UNREACH))
+            continue
+        th3 = s_el * math.acos(c3)
+        if abs(math.sin(th3)) < singular_tol:
+            warning = er.WARN_SINGULAR  # stretched or folded elbow
+        th2 = math.atan2(y, x) - math.atan2(a3 * math.sin(th3), a2 + a3 * math.cos(th3))
+        th4 = th234 - th2 - th3
+        out.append((np.array([th1, th2, th3, th4, th5, th6]), warning))
+    return out
+
+
+def to_joints(theta):
+    """DH angles -> joint values q = verpolt * (theta - theta_dh + offset), wrapped to
+    (-pi, pi] and then to the travel range."""
+    dh = er.inq_rob_dh_activ()
+    q = er.inq_verpolt() * (theta - np.array([j.theta for j in dh]) + er.inq_joint_offset())
+    q = np.angle(np.exp(1j * q))
+    return er.rob_kin_chk_travel_range(q)
+
+
+def _pairs(bTt, wrist="atan2", singular_tol=SINGULAR_TOL, order=range(8), nan=False,
+           wrap=False):
+    pairs = []
+    for theta, w in (solve(bTt, wrist, singular_tol)[k] for k in order):
+        if theta is None:
+            # the current joints for an Unreach configuration (or NaN: variant d)
+            pairs.append((np.full(6, np.nan) if nan else er.inq_q_solut().copy(), w))
+            continue
+        q, inside = to_joints(theta)
+        if wrap:  # the other representative, still inside +-360
+            q = np.where(q < 0, q + 2 * math.pi, q - 2 * math.pi)
+            q, inside = er.rob_kin_chk_travel_range(q)
+        pairs.append((q, w if inside else er.WARN_SWE_EXCEED))
+    return pairs
+
+
+def inverse_a(bTt):
+    return _pairs(bTt)
+
+
+def inverse_b(bTt):
+    return _pairs(bTt, wrist="acos")
+
+
+def inverse_c(bTt):
+    for k, (theta, w) in enumerate(solve(bTt)):
+        er.inq_warnings()[k] = w
+        if theta is not None:
+            q, inside = to_joints(theta)
+            er.inq_q(k)[:] = q
+            if not inside:
+                er.inq_warnings()[k] = er.WARN_SWE_EXCEED
+
+
+def inverse_d(bTt):
+    return _pairs(bTt, nan=True)
+
+
+ORDER_E = [7, 6, 5, 4, 3, 2, 1, 0]
+
+
+def inverse_e(bTt):
+    return _pairs(bTt, order=ORDER_E)
+
+
+def inverse_f(bTt):
+    return _pairs(bTt, singular_tol=1e-6)
+
+
+def inverse_g(bTt):
+    return _pairs(bTt, wrap=True)
+
+
+VARIANTS = {"a": (2, inverse_a), "b": (3, inverse_b), "c": (4, inverse_c),
+            "d": (5, inverse_d), "e": (6, inverse_e), "f": (7, inverse_f),
+            "g": (8, inverse_g)}
+
+
+@er.hookimpl
+def er_register_kinematics(register):
+    for name, (slot, inverse) in VARIANTS.items():
+        register(slot=slot, name=f"UR corpus ({name})", inverse=inverse, configs=8)
