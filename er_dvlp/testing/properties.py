@@ -21,22 +21,14 @@ from ..errors import ErDvlpError
 from ..frames import rotation_angle, travel_range_alternative
 from ..host import Host
 from ..warnings import Warn
+from . import _tolerance as tp
 from . import strategies as ers
+from ._tolerance import Tolerance
 
 __all__ = ["PROPERTIES", "Counterexample", "Property", "PropertyFailed", "Tolerance"]
 
 Array = NDArray[np.float64]
 REACHED = (int(Warn.OK), int(Warn.SINGULAR), int(Warn.SWE_EXCEED))
-
-
-@dataclass(frozen=True)
-class Tolerance:
-    """How close is close enough: pose [mm, rad], TCP trace [mm], joint step [rad]."""
-
-    mm: float = 1e-6
-    rad: float = 1e-6
-    trace_mm: float = 1e-5
-    step_rad: float = 0.2
 
 
 @dataclass(frozen=True)
@@ -70,7 +62,14 @@ class Property:
 FULL_CONFIGS = {6: 8, 4: 2, 3: 4}
 
 
+#: answers the sweep computed in one batch, by target bytes (see _sweep.answers)
+ANSWERS: dict[bytes, Any] = {}
+
+
 def _solve(host: Host, number: int, T: Array, name: str, q: Array | None = None) -> Any:
+    hit = ANSWERS.get(T.tobytes()) if ANSWERS else None
+    if hit is not None:
+        return hit
     try:
         return host.inverse(T, number=number)
     except ErDvlpError as exc:
@@ -93,30 +92,32 @@ def _joint_diff(host: Host, a: Array, b: Array) -> Array:
 
 
 def _size(host: Host) -> float:
-    r = host.robot
-    return float(r.cached("conformance-size", lambda: 1.0 + float(np.linalg.norm(
-        host.forward(np.zeros(r.dofs))[:3, 3] - r.base[:3, 3]))))
+    return tp.size(host)
 
 
 def _scaled_jacobian(host: Host, q: Array) -> Array | None:
-    """The Jacobian rows that the robot can control, made unit-free by its size."""
-    r = host.robot
-    if r.kinematics == "plugin":
-        return None
-    rows: Any = {3: [0, 1, 2], 4: [0, 1, 2, 5]}.get(r.dofs, slice(None))
-    size = _size(host)
-    J = r.jacobian(q)
-    J[:3] /= size  # linear rows per unit of the robot's size: comparable with rad
-    J[:, ~r.rotary] *= size  # and a linear joint's column per unit of size
-    return J[rows]
+    return tp.scaled_jacobian(host, q)
 
 
 def _singular(host: Host, q: Array, tol: float = 1e-5) -> bool:
-    J = _scaled_jacobian(host, q)
-    if J is None:
-        return False
-    sv = np.linalg.svd(J, compute_uv=False)
-    return bool(sv[-1] < tol * max(sv[0], 1e-300))
+    return bool(tp.singularity(host, q) < tol)
+
+
+def label(host: Host, number: int, k: int | None) -> str:
+    """"configuration k" with the plugin's label for it, when it gives labels."""
+    if k is None:
+        return "no configuration"
+    labels = getattr(host.entry(number), "labels", None)
+    name = labels[k] if labels and k < len(labels) else None
+    return f"configuration {k}" + (f" ({name})" if name else "")
+
+
+def _warns(res: Any) -> str:
+    """'every configuration Unreach' or the list of warnings."""
+    names = [Warn(int(w)).label for w in res.warnings]
+    if len(set(names)) == 1:
+        return f"every configuration {names[0]}"
+    return "warnings " + ", ".join(names)
 
 
 def _singular_measure(host: Host, q: Array) -> float:
@@ -143,11 +144,21 @@ def _ok_means_reached(host: Host, number: int, T: Array, q: Array | None, name: 
         if res.warnings[k] != Warn.OK:
             continue
         dp, da = _pose_error(host, res.q[k], T)
-        if dp > tol.mm or (not _position_only(host) and da > tol.rad):
-            raise PropertyFailed(Counterexample(
-                name, T, q, k, f"FK(q_{k}) = target within {tol.mm:g} mm / {tol.rad:g} rad",
-                f"OK, {dp:.3g} mm / {da:.3g} rad off",
-                f"configuration {k} is marked OK but misses {why}", {"q_config": res.q[k]}))
+        if dp <= tol.mm and (_position_only(host) or da <= tol.rad):
+            continue
+        mm, rad, band = tp.ok_allowance(host, tol, res.q[k], q)
+        if dp <= mm and (_position_only(host) or da <= rad):
+            continue  # inside the singular band: a precision miss
+        hint = tp.singular_hint(host, res.q[k]) if band else ""
+        if tol.strict and not band and tp.ok_allowance(
+                Tolerance(), Tolerance(mm=tol.mm, rad=tol.rad), res.q[k], q)[2]:
+            hint = "(inside the singular band: it passes without --strict)"
+        raise PropertyFailed(Counterexample(
+            name, T, q, k, f"FK(q_{k}) = target within {mm:g} mm / {rad:g} rad"
+            + (" (the singular band's bound)" if band else ""),
+            f"OK, {dp:.3g} mm / {da:.3g} rad off",
+            f"{label(host, number, k)} is marked OK but misses {why}"
+            + (f"; {hint}" if hint else ""), {"q_config": res.q[k], "miss": dp}))
 
 
 def ok_reaches_target(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
@@ -191,14 +202,26 @@ def original_among_ok(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
     res = _solve(host, number, T, "original-among-ok", q)
     d = _joint_diff(host, res.q, q)
     good = np.isin(res.warnings, [int(Warn.OK), int(Warn.SINGULAR)])
+    if not tol.strict and tp.near_limit(host.robot, q):  # the limit band: SWE Exceed too
+        good |= res.warnings == int(Warn.SWE_EXCEED)
     if not np.any((d < 1e-6) & good):
-        k = int(np.argmin(np.where(np.isfinite(d), d, np.inf)))
+        finite = np.isfinite(d)
+        if not finite.any():
+            raise PropertyFailed(Counterexample(
+                "original-among-ok", T, q, None, "the joints that made the target among "
+                f"the OK configurations (the plugin claims {e.configs})", _warns(res),
+                "a reachable target is called unreachable", {"miss": np.inf}))
+        k = int(np.argmin(np.where(finite, d, np.inf)))
+        why = "a configuration is missing or wrong"
+        axes = tp.limit_axes(host.robot, q)
+        if axes and tol.strict:
+            why += " (a joint lies in the limit band: it passes without --strict)"
         raise PropertyFailed(Counterexample(
             "original-among-ok", T, q, k, "the joints that made the target among the OK "
             f"configurations (the plugin claims {e.configs})",
-            f"nearest is configuration {k}, {Warn(int(res.warnings[k])).label}, "
-            f"{d[k]:.3g} away", "a configuration is missing or wrong",
-            {"q_config": res.q[k], "warnings": res.warnings.tolist()}))
+            f"nearest is {label(host, number, k)}, {Warn(int(res.warnings[k])).label}, "
+            f"{d[k]:.3g} away", why,
+            {"q_config": res.q[k], "warnings": res.warnings.tolist(), "miss": float(d[k])}))
 
 
 def distinct_configurations(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
@@ -298,13 +321,27 @@ def unreach_far(host: Host, number: int, T: Array, tol: Tolerance) -> None:
 def never_unreach_reachable(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
     q, T = ex
     assume(not _singular(host, q))
-    res = _solve(host, number, T, "never-unreach-reachable", q)
+    _reached_somewhere(host, number, q, T, "never-unreach-reachable",
+                       "a reachable target is called unreachable")
+
+
+def _reached_somewhere(host: Host, number: int, q: Array, T: Array, name: str,
+                       why: str) -> None:
+    res = _solve(host, number, T, name, q)
     if not np.any(np.isin(res.warnings, REACHED)):
         raise PropertyFailed(Counterexample(
-            "never-unreach-reachable", T, q, 0, "at least one configuration reaching it",
-            "every configuration " + "/".join(sorted({Warn(int(w)).label
-                                                     for w in res.warnings})),
-            "a reachable target is called unreachable", {"q_config": res.q[0]}))
+            name, T, q, None, "at least one configuration reaching it", _warns(res), why,
+            {"miss": 1.0}))
+
+
+def never_unreach_singular(host: Host, number: int, q: Array, tol: Tolerance) -> None:
+    """At a singular or special pose (stretched, folded, axes in line, multiples of
+    90 deg, range ends) the joints' own target is reached in some configuration."""
+    assume(bool(host.robot.within_range(q)))
+    _reached_somewhere(host, number, q, host.forward(q), "never-unreach-singular",
+                       "a reachable target at a singular or special pose is called "
+                       "unreachable (a strict comparison on a quantity that is exactly "
+                       "zero there? allow for rounding)")
 
 
 def swe_exactly(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
@@ -319,15 +356,23 @@ def swe_exactly(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
         dp, da = _pose_error(host, res.q[k], T)
         if dp > tol.mm or (not _position_only(host) and da > tol.rad):
             continue  # not a solution: ok-reaches-target judges it
-        _, inside = travel_range_alternative(res.q[k], r.lower, r.upper, r.rotary)
+        alt, inside = travel_range_alternative(res.q[k], r.lower, r.upper, r.rotary)
         outside = not bool(np.all(inside))
         if outside != (w == int(Warn.SWE_EXCEED)):
+            if not tol.strict and (tp.near_limit(r, alt) or tp.near_limit(r, res.q[k])):
+                continue  # the limit band: OK and SWE Exceed are both right
+            i = int(np.flatnonzero(~np.asarray(inside))[0]) if outside else None
+            why = "the joints lie inside the ranges"
+            if i is not None:
+                unit, f = ("deg", 180 / np.pi) if r.rotary[i] else ("mm", 1.0)
+                why = (f"axis {i + 1} = {res.q[k][i] * f:.6g} {unit} lies outside its range "
+                       f"[{r.lower[i] * f:.6g}, {r.upper[i] * f:.6g}] {unit}"
+                       + (" with no +-360 alternative inside" if r.rotary[i] else ""))
             raise PropertyFailed(Counterexample(
                 "swe-exactly", T, q, k,
                 "SWE Exceed" if outside else "no SWE Exceed (inside the ranges)",
-                Warn(w).label, "a joint lies outside its travel range with no +-360 "
-                "alternative inside" if outside else "the joints lie inside the ranges",
-                {"q_config": res.q[k]}))
+                f"{label(host, number, k)} {Warn(w).label}", why,
+                {"q_config": res.q[k], "miss": 1.0}))
 
 
 def _wide(host: Host) -> st.SearchStrategy[Any]:
@@ -347,9 +392,14 @@ def robust(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
     if not np.array_equal(T, copy):
         raise PropertyFailed(Counterexample("robust", copy, None, None, "the target unchanged",
                                             "it was changed", "the call mutated its input"))
-    b = _solve(host, number, T, "robust")
+    try:
+        b = host.inverse(T, number=number)  # a second call, never the sweep's answer
+    except ErDvlpError as exc:
+        raise PropertyFailed(Counterexample("robust", T, None, None, "an answer", "an error",
+                                            str(exc).splitlines()[0])) from None
+    unset = (int(Warn.UNREACH), int(Warn.CNFG), int(Warn.NO_INVKIN))
     for k in range(a.configs):
-        if a.warnings[k] == Warn.CNFG:
+        if a.warnings[k] in unset:  # their joints may be left unset (NaN)
             continue
         if not np.all(np.isfinite(a.q[k])):
             raise PropertyFailed(Counterexample("robust", T, None, k, "finite joints",
@@ -414,6 +464,9 @@ PROPERTIES: dict[str, Property] = {p.name: p for p in [
              lambda h: ers.unreachable_targets(h.robot, h.forward), unreach_far),
     Property("never-unreach-reachable", "a reachable target is never Unreach in every "
              "configuration", _reachable, never_unreach_reachable),
+    Property("never-unreach-singular", "the target of joints at a singular or special "
+             "pose is never Unreach in every configuration",
+             lambda h: ers.singular_joint_vectors(h.robot, host=h), never_unreach_singular),
     Property("swe-exactly", "SWE Exceed exactly when a joint is outside its range and no "
              "+-360 alternative lies inside", _wide, swe_exactly),
     Property("robust", "no NaN or inf, no exception, the same answer twice, the target "

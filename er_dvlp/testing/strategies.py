@@ -45,8 +45,12 @@ def joint_vectors(robot: Robot, ends_bias: bool = True) -> st.SearchStrategy[Arr
     and zero (where plugins break: +-360 alternatives, sign changes, stretched arms)."""
     lo, hi = sampling_box(robot)
     elems = []
-    for a, b in zip(lo, hi, strict=True):
-        s: st.SearchStrategy[float] = st.floats(float(a), float(b), allow_nan=False)
+    for a, b, rot in zip(lo, hi, robot.rotary, strict=True):
+        # rotary joints are drawn in degrees: they shrink toward round degree values
+        f = 180.0 / np.pi if rot else 1.0
+        s: st.SearchStrategy[float] = st.floats(float(a) * f, float(b) * f,
+                                                allow_nan=False).map(
+            lambda x, f=f, a=a, b=b: float(min(max(x / f, a), b)))
         if ends_bias:
             special = [float(a), float(b)] + ([0.0] if a <= 0.0 <= b else [])
             s = st.one_of(s, st.sampled_from(special))
@@ -90,11 +94,27 @@ def _reach(robot: Robot, fk: Any) -> float:
     return float(np.linalg.norm(P - robot.base[:3, 3], axis=1).max()) * 1.05 + 1.0
 
 
-def singular_joint_vectors(robot: Robot, eps: float = 1e-9) -> st.SearchStrategy[Array]:
-    """Joint vectors at (or within ``eps`` of) a singularity of an OPW arm or a SCARA:
-    the wrist (axes 4 and 6 in line), the stretched or folded elbow, and, for an OPW arm
-    without lateral offset, the wrist centre on axis 1."""
+def singular_joint_vectors(robot: Robot, eps: float = 1e-9,
+                           host: Any = None) -> st.SearchStrategy[Array]:
+    """Joint vectors at (or within ``eps`` of) a singular or special pose of any robot:
+    numerically found singular poses (the Jacobian loses rank) with some axes moved to
+    special values (multiples of 90 deg, stretched or folded links, range ends), and
+    special values alone; for an OPW arm or a SCARA also its closed-form singular sets
+    (the wrist, the stretched or folded elbow). ``host`` gives the forward kinematics of
+    a plugin robot (default: a host of ``robot``)."""
     from ..solvers import opw, scara
+    from ._singular import numeric_singular, special_values
+
+    if host is None:
+        from ..host import Host
+
+        host = Host(robot, entry_points=False)
+    found = numeric_singular(host)
+    specials = special_values(host)
+    lo, hi = sampling_box(robot)
+    axes = [st.one_of(st.sampled_from(v), st.floats(float(a), float(b)))
+            for v, a, b in zip(specials, lo, hi, strict=True)]
+    special_q = st.tuples(*axes).map(lambda t: np.array(t, dtype=np.float64))
 
     kinds: list[st.SearchStrategy[Array]] = []
     bias = robot._bias  # type: ignore[attr-defined]
@@ -126,8 +146,20 @@ def singular_joint_vectors(robot: Robot, eps: float = 1e-9) -> st.SearchStrategy
         if sg is not None:
             d = float(np.arctan2(sg.L2v[1], sg.L2v[0]) - np.arctan2(sg.L1v[1], sg.L1v[0]))
             kinds.append(with_motion(1, sg.signs[1] * (-d)))  # stretched arm
-    if not kinds:
-        raise ValueError(f"{robot.name}: no singular poses known for this kind of robot")
+    if len(found):
+        def keep_some(pair: tuple[int, Array, list[bool]]) -> Array:
+            i, q, mask = pair
+            out = found[i].copy()
+            m = np.array(mask)
+            out[m] = q[m]  # a special value on these axes, the singular pose elsewhere
+            return out
+
+        n = robot.dofs
+        kinds.append(st.integers(0, len(found) - 1).map(lambda i: found[i].copy()))
+        kinds.append(st.tuples(st.integers(0, len(found) - 1), special_q,
+                               st.lists(st.booleans(), min_size=n, max_size=n))
+                     .map(keep_some))
+    kinds.append(special_q)
     return st.one_of(kinds)
 
 

@@ -4,8 +4,8 @@ For ``tutorial/robots/ur5_dh.toml`` (any arm of the DH form alpha = 90, 0, 0, 90
 deg with a1 = a4 = a5 = a6 = 0). One closed-form solution written seven ways, one slot
 each; the conformance kit must pass every one of them (tests/test_conformance_corpus.py):
 
-- slot 2 (a): returned pairs, wrist angle q5 from atan2(|s5|, c5)
-- slot 3 (b): the textbook wrist q5 = acos((p16z - d4) / d6)
+- slot 2 (a): returned pairs, wrist angle q5 = atan2(|s5|, c5) from the orientation
+- slot 3 (b): the textbook wrist q5 = acos((p16z - d4) / d6), from the position
 - slot 4 (c): EASY-ROB buffers (inq_q / inq_warnings), Unreach joints left unset
 - slot 5 (d): NaN joints for Unreach configurations
 - slot 6 (e): another fixed configuration order
@@ -21,10 +21,11 @@ import numpy as np
 
 import er_dvlp as er
 
-#: |sin| of an angle below which the solution is one of infinitely many (Singular).
-SINGULAR_TOL = 1e-9
-#: slack of the reach checks (cos or sin of an angle beyond +-1 by rounding only)
-REACH_SLACK = 1e-9
+#: |sin| of an angle below which the solution is one of infinitely many (Singular):
+#: above sqrt(eps), so that an acos near 0 (error sqrt(eps)) is caught by it
+SINGULAR_TOL = 1e-7
+#: slack of the reach checks (cos of an angle beyond +-1 by rounding only)
+REACH_SLACK = 1e-7
 LABELS = ["shoulder left, wrist up, elbow up", "shoulder left, wrist up, elbow down",
           "shoulder left, wrist down, elbow up", "shoulder left, wrist down, elbow down",
           "shoulder right, wrist up, elbow up", "shoulder right, wrist up, elbow down",
@@ -70,11 +71,13 @@ def solve(bTt, wrist="atan2", singular_tol=SINGULAR_TOL):
             continue
         if wrist == "acos":
             th5 = s_wr * math.acos(c5)
-        else:
-            th5 = s_wr * math.atan2(math.sqrt(max(0.0, 1 - c5 * c5)), c5)
+        else:  # sin and cos from the orientation: accurate at q5 = 0 too
+            th5 = s_wr * math.atan2(math.hypot(T16[2, 0], T16[2, 1]), T16[2, 2])
         s5 = math.sin(th5)
         if abs(s5) < singular_tol:
-            th6 = 0.0  # one of infinitely many: q6 + q234 is fixed
+            # one of infinitely many: only q6 + q234 is fixed, and q6 places the elbow;
+            # the current q6 if the elbow reaches from there, else one that reaches
+            th6 = _free_q6(T16, dh)
             warning = er.WARN_SINGULAR
         else:
             th6 = math.atan2(-T16[2, 1] / s5, T16[2, 0] / s5)
@@ -93,6 +96,32 @@ def solve(bTt, wrist="atan2", singular_tol=SINGULAR_TOL):
         th4 = th234 - th2 - th3
         out.append((np.array([th1, th2, th3, th4, th5, th6]), warning))
     return out
+
+
+def _free_q6(T16, dh):
+    """q6 (DH angle) at a wrist singularity, where only q6 + q234 is fixed and q6 places
+    the elbow: the planar distance |p14|^2 = K - 2 d5 sin(alpha5) R cos(t - t0). The
+    current q6 when the elbow reaches from there, else the one that puts the elbow
+    nearest a right angle (or exactly stretched / folded when that is all it reaches)."""
+    a2, a3, d5, d6 = dh[1].a, dh[2].a, dh[4].d, dh[5].d
+    sa, ca = math.sin(dh[4].alfa), math.cos(dh[4].alfa)
+    z5, x6, y6 = T16[:3, 2], T16[:3, 0], T16[:3, 1]
+    P = (T16[:3, 3] - d6 * z5 - d5 * ca * z5)[:2]
+    A, B = np.cross(z5, x6)[:2], np.cross(z5, y6)[:2]
+    u, v = float(P @ A), float(-(P @ B))
+    R, t0 = math.hypot(u, v), math.atan2(v, u)
+    K = float(P @ P) + (d5 * sa) ** 2
+    m = 2 * d5 * sa * R
+
+    def c3(t):
+        return (K - m * math.cos(t - t0) - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+
+    cur = (er.inq_verpolt()[5] * er.inq_q_solut()[5] - er.inq_joint_offset()[5]
+           + dh[5].theta)
+    if abs(c3(cur)) <= 1.0 or abs(m) < 1e-12:
+        return cur
+    f = min(max(a2 * a2 + a3 * a3, K - abs(m)), K + abs(m))
+    return t0 + math.acos(max(-1.0, min(1.0, (K - f) / m)))
 
 
 def to_joints(theta):
