@@ -24,7 +24,6 @@ from ._format import (
     joints_to_user,
     open_robot,
     pose_to_user,
-    resolve_robot,
 )
 from .errors import ErDvlpError, FrameError, RobotFileError
 from .frames import DEG, RAD
@@ -35,7 +34,7 @@ __all__ = ["main"]
 
 #: Modules that add their own sub-commands: each has ``add_commands(sub)``, which adds
 #: parsers to the ``sub`` action and sets ``func`` (``args -> exit code``) on each.
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("er_dvlp.testing._cli",)
 
 # --- commands ------------------------------------------------------------------------
 
@@ -234,63 +233,6 @@ def cmd_tutorial(args: argparse.Namespace) -> int:
     return 0 if run.ok else 1
 
 
-def cmd_check(args: argparse.Namespace) -> int:
-    from .testing import PROPERTIES, check_kinematics, format_report
-
-    names = args.property or list(PROPERTIES)
-    total = len(names)
-    done: dict[str, int] = {}
-
-    tty = sys.stderr.isatty()
-
-    def progress(name: str, i: int, n: int) -> None:
-        if args.quiet or done.get(name) == i:
-            return
-        first = name not in done
-        done[name] = i
-        k = names.index(name) if name in names else 0
-        if tty:
-            frac = (sum(done.values()) / (total * n)) if n else 1.0
-            bar = "#" * int(30 * frac)
-            sys.stderr.write(f"\r[{bar:<30}] {name:<24} {i:>5}/{n} ({k + 1}/{total})")
-        elif first:  # a log, not a redrawn bar
-            sys.stderr.write(f"checking {name} ({k + 1}/{total}, {n} examples)\n")
-        sys.stderr.flush()
-
-    from .testing import Tolerance
-
-    if args.tol_mm <= 0 or args.tol_deg <= 0:
-        raise UsageError("--tol-mm and --tol-deg must be > 0")
-    tol = Tolerance(mm=args.tol_mm, rad=args.tol_deg * RAD)
-    robot = resolve_robot(args.file)
-    report = check_kinematics(robot, args.kin, plugins=args.plugins or (),
-                              examples=args.examples, seed=args.seed, properties=names,
-                              entry_points=False if args.no_entry_points else None,
-                              progress=progress, tol=tol)
-    if not args.quiet and tty:
-        sys.stderr.write("\n")
-    plug = " ".join(f"--plugins {p}" for p in args.plugins or ())
-    command = (f"er-dvlp check {robot} --kin {report.number}" + (f" {plug}" if plug else "")
-               + f" --examples {args.examples} --seed {args.seed}"
-               + ("" if args.tol_mm == 1e-6 else f" --tol-mm {args.tol_mm:g}")
-               + ("" if args.tol_deg == 1e-6 * DEG else f" --tol-deg {args.tol_deg:g}"))
-    if args.json:
-        emit_json({"robot": str(robot), "number": report.number, "passed": report.passed,
-                   "properties": [{"name": r.name, "passed": r.passed, "skipped": r.skipped,
-                                   "examples": r.examples,
-                                   "counterexample": None if r.counterexample is None else {
-                                       "q": None if r.counterexample.q is None
-                                       else r.counterexample.q.tolist(),
-                                       "target": r.counterexample.target.tolist(),
-                                       "config": r.counterexample.config,
-                                       "expected": r.counterexample.expected,
-                                       "got": r.counterexample.got}}
-                                  for r in report.results], "command": command})
-    else:
-        print(format_report(report, command))
-    return 0 if report.passed else 1
-
-
 def _out(path: str) -> Path:
     out = Path(path)
     if out.suffix.lower() != ".png":
@@ -417,21 +359,6 @@ def build_parser() -> argparse.ArgumentParser:
     add_view_options(s)
     add_plugin_options(s)
     s.set_defaults(func=cmd_trace)
-
-    s = sub.add_parser("check", help="property-based conformance run of a kinematics")
-    s.add_argument("file", help="robot file, or the name of a shipped robot")
-    s.add_argument("--kin", type=int, help="Inverse Kinematic No. (default: robot file)")
-    s.add_argument("--examples", type=int, default=100, help="examples per property")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--property", action="append", help="run only this property")
-    s.add_argument("--tol-mm", type=float, default=1e-6,
-                   help="position tolerance of 'reaches the target', mm (default 1e-6)")
-    s.add_argument("--tol-deg", type=float, default=1e-6 * DEG,
-                   help="orientation tolerance, deg (default 1e-6 rad)")
-    s.add_argument("--quiet", action="store_true", help="no progress bar")
-    add_plugin_options(s)
-    s.add_argument("--json", action="store_true")
-    s.set_defaults(func=cmd_check)
 
     s = sub.add_parser("tutorial", help="the report's step-by-step solvers: list, run, diff")
     s.add_argument("action", choices=("list", "run", "diff"))

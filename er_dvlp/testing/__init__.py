@@ -2,7 +2,7 @@
 joint vector and one configuration.
 
 >>> from er_dvlp.testing import check_kinematics
->>> report = check_kinematics("tutorial/robots/kr125_dh.toml", 11, examples=20)
+>>> report = check_kinematics("tutorial/robots/kr125_dh.toml", 11, examples=20, sweep=500)
 >>> report.passed
 True
 
@@ -17,18 +17,21 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from hypothesis import HealthCheck, Phase, given, seed, settings
-from hypothesis.errors import FlakyFailure, Unsatisfiable
+from hypothesis.errors import FlakyFailure, Unsatisfiable, UnsatisfiedAssumption
 
+from ..errors import ErDvlpError
 from ..host import Host
 from ..robot import Robot
-from . import strategies
-from .properties import PROPERTIES, Counterexample, Property, PropertyFailed, Tolerance
+from . import _sweep, strategies
+from ._report import CheckReport, PropertyResult, format_report, report_json
+from ._sweep import SweepResult, shrink
+from ._tolerance import Tolerance
+from .properties import PROPERTIES, Counterexample, Property, PropertyFailed
 
 __all__ = [
     "PROPERTIES",
@@ -41,6 +44,7 @@ __all__ = [
     "check_kinematics",
     "format_report",
     "register_profiles",
+    "report_json",
     "strategies",
 ]
 
@@ -61,50 +65,47 @@ def register_profiles() -> None:
 register_profiles()
 
 
-@dataclass
-class PropertyResult:
-    name: str
-    description: str
-    passed: bool
-    examples: int = 0
-    skipped: str = ""
-    counterexample: Counterexample | None = None
-    seconds: float = 0.0
-
-
-@dataclass
-class CheckReport:
-    robot: Robot
-    number: int
-    seed: int
-    examples: int
-    plugins: tuple[str, ...]
-    results: list[PropertyResult] = field(default_factory=list)
-    robot_path: Path | None = None
-
-    @property
-    def passed(self) -> bool:
-        return all(r.passed for r in self.results)
-
-    @property
-    def failures(self) -> list[PropertyResult]:
-        return [r for r in self.results if not r.passed]
-
-
 Progress = Callable[[str, int, int], None]
+
+
+#: why a property may find no example it applies to (the "skipped" reason)
+APPLIES = {
+    "original-among-ok": "it needs a slot that claims every configuration (8 for 6 axes, "
+                         "2 for 4, 4 for 3) and joints away from singularities",
+    "distinct-configurations": "it needs joints away from singularities",
+    "stable-labels": "it needs paths inside the ranges that cross no singularity",
+    "never-unreach-reachable": "it needs joints away from singularities",
+    "never-unreach-singular": "it needs singular or special joints inside the ranges",
+    "swe-exactly": "it needs joints away from singularities",
+    "straight-trace": "it needs a robot with a description (not a plugin robot), joints "
+                      "inside the ranges away from singularities, and an OK answer that "
+                      "matches them",
+}
 
 
 def run_property(host: Host, number: int, prop: Property, examples: int = 100,
                  seed_: int = 0, tol: Tolerance | None = None,
-                 progress: Progress | None = None) -> PropertyResult:
-    """Run one property with Hypothesis; the counterexample is the shrunk one."""
+                 progress: Progress | None = None,
+                 swept: SweepResult | None = None) -> PropertyResult:
+    """Run one property: its sweep verdict when ``swept`` has one (a sweep failure is
+    already shrunk), else the Hypothesis search, whose failure is then shrunk further
+    toward round joint values. Counts what was covered."""
     tol = tol or Tolerance()
-    holder: dict[str, Any] = {"n": 0}
+    result = PropertyResult(prop.name, prop.description, True)
+    if swept is not None:
+        result.sweep = swept.applied.get(prop.name, 0)
+        result.worst = swept.worst.get(prop.name)
+        if prop.name in swept.failure:
+            result.passed, result.found_in = False, "sweep"
+            result.counterexample = swept.failure[prop.name]
+            return result
+    holder: dict[str, Any] = {"n": 0, "applied": 0}
     strategy = prop.strategy(host)
 
-    @settings(max_examples=examples, database=None, deadline=None, derandomize=False,
-              phases=[Phase.explicit, Phase.generate, Phase.shrink], print_blob=False,
-              suppress_health_check=list(HealthCheck), report_multiple_bugs=False)
+    @settings(max_examples=max(1, examples), database=None, deadline=None,
+              derandomize=False, phases=[Phase.explicit, Phase.generate, Phase.shrink],
+              print_blob=False, suppress_health_check=list(HealthCheck),
+              report_multiple_bugs=False)
     @seed(seed_)
     @given(strategy)
     def run(example: Any) -> None:
@@ -114,26 +115,38 @@ def run_property(host: Host, number: int, prop: Property, examples: int = 100,
         try:
             prop.check(host, number, example, tol)
         except PropertyFailed as exc:
+            holder["applied"] += 1
             holder["cx"] = exc.cx
+            miss = float(exc.cx.extra.get("miss", 0.0))
+            worst = result.worst
+            if worst is None or miss > float(worst.extra.get("miss", 0.0)):
+                result.worst = exc.cx
             raise
+        except UnsatisfiedAssumption:
+            raise
+        holder["applied"] += 1
 
     t0 = time.perf_counter()
-    result = PropertyResult(prop.name, prop.description, True)
     try:
-        run()
+        if examples > 0:
+            run()
     except PropertyFailed as exc:
-        result.passed = False
-        result.counterexample = holder.get("cx", exc.cx)
+        result.passed, result.found_in = False, "search"
+        cx = holder.get("cx", exc.cx)
+        result.counterexample = shrink(host, number, prop.name, cx, tol)
     except Unsatisfiable:
-        result.skipped = "no example applies to this robot or solver"
+        if not result.sweep:
+            result.skipped = ("no example applies: " + APPLIES[prop.name]
+                              if prop.name in APPLIES else "no example applies")
     except FlakyFailure as exc:  # the same input gave different answers
-        result.passed = False
+        result.passed, result.found_in = False, "search"
         cx = holder.get("cx")
         result.counterexample = Counterexample(
             prop.name, cx.target if cx else np.eye(4), cx.q if cx else None,
             cx.config if cx else None, "the same answer when the example is replayed",
             "a different one", f"hidden state in the plugin or the host? ({exc})")
-    result.examples = holder["n"]
+    result.examples = holder["applied"]
+    result.tried = holder["n"]
     result.seconds = time.perf_counter() - t0
     return result
 
@@ -150,70 +163,39 @@ def check_kinematics(
     entry_points: bool | None = None,
     progress: Progress | None = None,
     stop_on_failure: bool = False,
+    sweep: int = 10000,
+    sweep_special: int | None = None,
+    flags: Sequence[str] = (),
 ) -> CheckReport:
     """Check the inverse kinematics on slot ``kin`` (default: the robot file's) against
-    every property. ``examples`` per property; ``seed`` makes the run repeatable."""
+    every property: first the sweep (``sweep`` random joint vectors in the ranges and
+    ``sweep_special`` at singular and special poses, default a tenth of ``sweep``), then
+    ``examples`` Hypothesis examples per property not failed by it; ``seed`` makes the
+    run repeatable. ``flags``: the command-line flags of the run (reproduce lines).
+    Ctrl-C ends the run with ``report.interrupted`` and the partial results."""
+    if isinstance(examples, bool) or not isinstance(examples, int) or examples < 0:
+        raise ErDvlpError(f"examples must be a whole number >= 0, got {examples!r}")
+    tol = tol or Tolerance()
     host = Host(robot, plugins=plugins, entry_points=entry_points)
     number = host.entry(kin).slot
     names = list(properties) if properties else list(PROPERTIES)
     unknown = [n for n in names if n not in PROPERTIES]
     if unknown:
-        from ..errors import ErDvlpError
-
         raise ErDvlpError(f"unknown properties {unknown}; known: {', '.join(PROPERTIES)}")
     report = CheckReport(host.robot, number, seed, examples,
-                         tuple(str(p) for p in plugins), robot_path=host.robot.path)
-    for name in names:
-        result = run_property(host, number, PROPERTIES[name], examples, seed, tol, progress)
-        report.results.append(result)
-        if stop_on_failure and not result.passed:
-            break
+                         tuple(str(p) for p in plugins), robot_path=host.robot.path,
+                         flags=tuple(flags))
+    try:
+        special = sweep // 10 if sweep_special is None else sweep_special
+        swept = _sweep.sweep(host, number, names, tol, random=sweep, special=special,
+                             seed=seed, progress=progress)
+        report.sweep_targets, report.sweep_seconds = swept.targets, swept.seconds
+        for name in names:
+            result = run_property(host, number, PROPERTIES[name], examples, seed, tol,
+                                  progress, swept)
+            report.results.append(result)
+            if stop_on_failure and not result.passed:
+                break
+    except KeyboardInterrupt:
+        report.interrupted = True
     return report
-
-
-
-
-def format_report(report: CheckReport, command: str | None = None) -> str:
-    """A table of the properties, then every counterexample in deg/mm with the commands
-    that reproduce it."""
-    from .._format import fmt_vec, joints_to_user, pose_to_user
-    from ..warnings import Warn  # noqa: F401  (names in counterexamples)
-
-    r = report.robot
-    lines = [f"{r.name}: slot {report.number}, {report.examples} examples per property, "
-             f"seed {report.seed}", ""]
-    w = max(len(x.name) for x in report.results)
-    for res in report.results:
-        state = "skipped" if res.skipped else ("passed" if res.passed else "FAILED")
-        note = f"  ({res.skipped})" if res.skipped else ""
-        lines.append(f"  {res.name:<{w}}  {state:<7} {res.examples:>5} examples "
-                     f"{res.seconds:6.2f} s{note}")
-    passed = sum(1 for x in report.results if x.passed)
-    lines.append("")
-    lines.append(f"{passed} passed, {len(report.results) - passed} failed")
-    for res in report.failures:
-        cx = res.counterexample
-        if cx is None:
-            continue
-        lines += ["", f"counterexample for {res.name}: {res.description}"]
-        if cx.q is not None:
-            lines.append(f"  joints (deg/mm):     {fmt_vec(joints_to_user(r, cx.q), 9, 4)}")
-        pose = pose_to_user(cx.target)
-        lines.append(f"  target X Y Z A B C:  {fmt_vec(pose, 9, 4)}")
-        if cx.config is not None:
-            lines.append(f"  configuration:       {cx.config}")
-        if "q_config" in cx.extra:
-            lines.append("  its joints (deg/mm): "
-                         f"{fmt_vec(joints_to_user(r, cx.extra['q_config']), 9, 4)}")
-        lines.append(f"  expected:            {cx.expected}")
-        lines.append(f"  got:                 {cx.got}")
-        if cx.error:
-            lines.append(f"  error:               {cx.error}")
-        plug = " ".join(f"--plugins {p}" for p in report.plugins)
-        robot = str(report.robot_path) if report.robot_path else "ROBOT.toml"
-        lines.append("  reproduce:           er-dvlp ik " + robot + " --pose " +
-                     " ".join(f"{v:.6f}" for v in pose) + f" --kin {report.number}" +
-                     (f" {plug}" if plug else ""))
-        if command:
-            lines.append(f"                       {command}")
-    return "\n".join(lines)

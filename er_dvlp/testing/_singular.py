@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 
 from ._tolerance import scaled_jacobian
 
-__all__ = ["numeric_singular", "special_values", "special_vectors"]
+__all__ = ["alignments", "numeric_singular", "special_values", "special_vectors"]
 
 Array = NDArray[np.float64]
 
@@ -112,20 +112,33 @@ def special_values(host: Any) -> list[list[float]]:
     def build() -> list[list[float]]:
         lo, hi = _box(robot)
         out: list[list[float]] = []
-        q0 = np.zeros(robot.dofs)
         for i in range(robot.dofs):
             vals = [float(lo[i]), float(hi[i])]
             if robot.rotary[i]:
                 k = np.arange(np.ceil(lo[i] / (np.pi / 2)), np.floor(hi[i] / (np.pi / 2)) + 1)
                 vals += [float(x) for x in k * np.pi / 2]
-                if robot.kinematics != "plugin":
-                    vals += _alignments(robot, q0, i, float(lo[i]), float(hi[i]))
+                vals += alignments(host)[i]
             elif lo[i] <= 0.0 <= hi[i]:
                 vals.append(0.0)
             out.append(sorted(set(vals)))
         return out
 
     return robot.cached("conformance-special", build)  # type: ignore[no-any-return]
+
+
+def alignments(host: Any) -> list[list[float]]:
+    """Per axis, the angles [rad] inside the range that stretch or fold the links on
+    either side of it (the outer and inner reach), the other joints at 0. Cached."""
+    robot = host.robot
+
+    def build() -> list[list[float]]:
+        lo, hi = _box(robot)
+        q0 = np.zeros(robot.dofs)
+        return [_alignments(robot, q0, i, float(lo[i]), float(hi[i]))
+                if robot.rotary[i] and robot.kinematics != "plugin" else []
+                for i in range(robot.dofs)]
+
+    return robot.cached("conformance-alignments", build)  # type: ignore[no-any-return]
 
 
 def _alignments(robot: Any, q0: Array, i: int, lo: float, hi: float) -> list[float]:

@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 __all__ = [
     "LIMIT_BAND_MM",
     "LIMIT_BAND_RAD",
+    "SINGULARITY",
     "SINGULAR_BAND",
     "SQRT_EPS",
     "Tolerance",
@@ -29,6 +30,7 @@ __all__ = [
     "near_limit",
     "ok_allowance",
     "scaled_jacobian",
+    "singular_hint",
     "singularity",
     "size",
 ]
@@ -84,11 +86,20 @@ def scaled_jacobian(host: Any, q: Array) -> Array | None:
 def singularity(host: Any, q: Array) -> Array:
     """Smallest over largest singular value of the scaled Jacobian at ``q (..., dofs)``:
     0 at a singular configuration, order 1 far from one (1.0 for plugin robots)."""
+    q = np.asarray(q, dtype=np.float64)
+    if q.ndim == 1 and SINGULARITY:
+        hit = SINGULARITY.get(q.tobytes())
+        if hit is not None:
+            return np.float64(hit)
     J = scaled_jacobian(host, q)
     if J is None:
         return np.ones(np.shape(q)[:-1])
     sv = np.linalg.svd(J, compute_uv=False)
     return sv[..., -1] / np.maximum(sv[..., 0], 1e-300)
+
+
+#: singularity() of joint vectors the sweep measured in one batch, by bytes
+SINGULARITY: dict[bytes, float] = {}
 
 
 def limit_axes(robot: Any, q: Array) -> list[int]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from hypothesis import assume
+from hypothesis import assume as _hypothesis_assume
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
@@ -25,7 +25,8 @@ from . import _tolerance as tp
 from . import strategies as ers
 from ._tolerance import Tolerance
 
-__all__ = ["PROPERTIES", "Counterexample", "Property", "PropertyFailed", "Tolerance"]
+__all__ = ["PROPERTIES", "Counterexample", "NotApplicable", "Property", "PropertyFailed",
+           "Tolerance", "assume"]
 
 Array = NDArray[np.float64]
 REACHED = (int(Warn.OK), int(Warn.SINGULAR), int(Warn.SWE_EXCEED))
@@ -62,8 +63,26 @@ class Property:
 FULL_CONFIGS = {6: 8, 4: 2, 3: 4}
 
 
-#: answers the sweep computed in one batch, by target bytes (see _sweep.answers)
+#: answers and FK frames the sweep computed in one batch, by bytes (see _sweep)
 ANSWERS: dict[bytes, Any] = {}
+FRAMES: dict[bytes, Array] = {}
+
+
+class NotApplicable(Exception):  # noqa: N818  (an example a property does not apply to)
+    """Raised by :func:`assume` outside Hypothesis (the sweep)."""
+
+
+#: True while the sweep runs the checks (no Hypothesis test around them)
+SWEEPING = [False]
+
+
+def assume(condition: Any) -> bool:
+    """``hypothesis.assume`` inside the search, :class:`NotApplicable` in the sweep."""
+    if SWEEPING[0]:
+        if not condition:
+            raise NotApplicable
+        return True
+    return bool(_hypothesis_assume(condition))
 
 
 def _solve(host: Host, number: int, T: Array, name: str, q: Array | None = None) -> Any:
@@ -78,7 +97,9 @@ def _solve(host: Host, number: int, T: Array, name: str, q: Array | None = None)
 
 
 def _pose_error(host: Host, qk: Array, T: Array) -> tuple[float, float]:
-    Tq = host.forward(qk)
+    Tq = FRAMES.get(qk.tobytes()) if FRAMES else None
+    if Tq is None:
+        Tq = host.forward(qk)
     return float(np.linalg.norm(Tq[:3, 3] - T[:3, 3])), float(rotation_angle(Tq, T))
 
 
@@ -338,10 +359,41 @@ def never_unreach_singular(host: Host, number: int, q: Array, tol: Tolerance) ->
     """At a singular or special pose (stretched, folded, axes in line, multiples of
     90 deg, range ends) the joints' own target is reached in some configuration."""
     assume(bool(host.robot.within_range(q)))
-    _reached_somewhere(host, number, q, host.forward(q), "never-unreach-singular",
-                       "a reachable target at a singular or special pose is called "
-                       "unreachable (a strict comparison on a quantity that is exactly "
-                       "zero there? allow for rounding)")
+    T = FRAMES.get(q.tobytes()) if FRAMES else None
+    try:
+        _reached_somewhere(host, number, q, host.forward(q) if T is None else T,
+                           "never-unreach-singular",
+                           "a reachable target at a singular or special pose is called "
+                           "unreachable (a strict comparison on a quantity that is "
+                           "exactly zero there? allow for rounding)")
+    except PropertyFailed:
+        if tol.strict or not _reach_band(host, number, q):
+            raise
+
+
+def _reach_band(host: Host, number: int, q: Array) -> bool:
+    """The reach band: at a stretched or folded arm (an axis at an alignment angle) the
+    target lies on the outer or inner reach, where a reach test may round either way.
+    True when the arm bent by BEND rad at that axis is reached (no error but rounding).
+    An axis counts as aligned within BEND / 10 (the alignment angles are found
+    numerically, to about 1e-8 rad)."""
+    from ._singular import alignments
+
+    for i, angles in enumerate(alignments(host)):
+        if not any(abs(np.angle(np.exp(1j * (q[i] - a)))) < 0.1 * BEND for a in angles):
+            continue
+        for sign in (1.0, -1.0):
+            qb = q.copy()
+            qb[i] += sign * BEND
+            if host.robot.within_range(qb) and np.isin(
+                    _solve(host, number, host.forward(qb), "never-unreach-singular",
+                           qb).warnings, REACHED).any():
+                return True
+    return False
+
+
+#: the bend [rad] that moves a stretched or folded arm off its reach (reach band)
+BEND = 1e-5
 
 
 def swe_exactly(host: Host, number: int, ex: Any, tol: Tolerance) -> None:

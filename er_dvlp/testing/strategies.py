@@ -22,6 +22,8 @@ __all__ = [
     "random_frames",
     "reachable_targets",
     "rotations",
+    "rotations_batch",
+    "sampling_box",
     "scaras",
     "shoulder_singular_targets",
     "singular_joint_vectors",
@@ -193,6 +195,17 @@ def rotations(draw: st.DrawFn) -> Array:
         [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
         [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
     ])
+
+
+def rotations_batch(rng: np.random.Generator, n: int) -> Array:
+    """``n`` rotations ``(n, 3, 3)`` uniform on SO(3) (normalised Gaussian quaternions)."""
+    qv = rng.normal(size=(n, 4))
+    w, x, y, z = (qv / np.linalg.norm(qv, axis=1, keepdims=True)).T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
+    ], -2)
 
 
 @st.composite

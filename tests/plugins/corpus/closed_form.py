@@ -1,8 +1,12 @@
-"""Corpus of correct plugins: a UR-type arm (non-spherical wrist, 8 configurations).
+"""Corpus of correct plugins: closed-form inverses of two arms, each written 7 ways.
 
-For ``tutorial/robots/ur5_dh.toml`` (any arm of the DH form alpha = 90, 0, 0, 90, -90, 0
-deg with a1 = a4 = a5 = a6 = 0). One closed-form solution written seven ways, one slot
-each; the conformance kit must pass every one of them (tests/test_conformance_corpus.py):
+- a UR-type arm (non-spherical wrist), ``tutorial/robots/ur5_dh.toml``: DH alpha = 90,
+  0, 0, 90, -90, 0 deg with a1 = a4 = a5 = a6 = 0;
+- an OPW arm (spherical wrist), ``tutorial/robots/kr125_dh.toml``: DH alpha = 90, 0, 90,
+  -90, 90, 0 deg with d2 = d3 = a4 = a5 = a6 = d5 = 0.
+
+The robot's DH table picks the arm. One slot per way of writing it; the conformance
+kit must pass every one of them (tests/test_conformance_corpus.py):
 
 - slot 2 (a): returned pairs, wrist angle q5 = atan2(|s5|, c5) from the orientation
 - slot 3 (b): the textbook wrist q5 = acos((p16z - d4) / d6), from the position
@@ -12,7 +16,8 @@ each; the conformance kit must pass every one of them (tests/test_conformance_co
 - slot 7 (f): a wider Singular band (1e-6)
 - slot 8 (g): joints wrapped to the other +-360 representative inside the range
 
-Units: mm and rad. The configuration bits: shoulder (q1), wrist (sign of q5), elbow (q3).
+Units: mm and rad. Configuration k: bit 2 the shoulder (q1 and q1 + 180 deg for the OPW
+arm), bit 1 the sign of q5, bit 0 the elbow.
 """
 
 import math
@@ -26,10 +31,8 @@ import er_dvlp as er
 SINGULAR_TOL = 1e-7
 #: slack of the reach checks (cos of an angle beyond +-1 by rounding only)
 REACH_SLACK = 1e-7
-LABELS = ["shoulder left, wrist up, elbow up", "shoulder left, wrist up, elbow down",
-          "shoulder left, wrist down, elbow up", "shoulder left, wrist down, elbow down",
-          "shoulder right, wrist up, elbow up", "shoulder right, wrist up, elbow down",
-          "shoulder right, wrist down, elbow up", "shoulder right, wrist down, elbow down"]
+LABELS = [f"{sh}, q5 {wr}, elbow {el}" for sh in ("front", "back") for wr in "+-"
+          for el in ("up", "down")]
 
 
 def _dh(theta, d, a, alpha):
@@ -48,6 +51,61 @@ def _clip(c):
 def solve(bTt, wrist="atan2", singular_tol=SINGULAR_TOL):
     """The 8 DH angle vectors (or None) and warnings, in configuration order."""
     dh = er.inq_rob_dh_activ()
+    if dh[3].alfa < 0:
+        return solve_opw(bTt, dh, wrist, singular_tol)
+    return solve_ur(bTt, dh, wrist, singular_tol)
+
+
+def solve_opw(bTt, dh, wrist, singular_tol):
+    """OPW arm: wrist centre -> q1 (front/back), q3 (elbow), q2; then the wrist R36."""
+    d1, a1, a2, a3, d4, d6 = dh[0].d, dh[0].a, dh[1].a, dh[2].a, dh[3].d, dh[5].d
+    T = np.linalg.solve(er.inq_bT0(), bTt)
+    wc = T[:3, 3] - d6 * T[:3, 2]
+    L, phi = math.hypot(a3, d4), math.atan2(d4, a3)
+    size = abs(a1) + abs(d1) + abs(a2) + L
+    cur = er.inq_q_solut()
+    out = []
+    for k in range(8):
+        back, s_wr, s_el = k >= 4, (1 if k % 4 < 2 else -1), (1 if k % 2 == 0 else -1)
+        warning = er.WARN_OK
+        if math.hypot(wc[0], wc[1]) < singular_tol * size:
+            th1 = float(er.inq_verpolt()[0] * cur[0])  # on axis 1: keep the current q1
+            warning = er.WARN_SINGULAR
+        else:
+            th1 = math.atan2(wc[1], wc[0])
+        th1 += math.pi if back else 0.0
+        p1 = np.linalg.solve(_dh(th1, d1, a1, dh[0].alfa), np.append(wc, 1.0))[:3]
+        c = _clip((p1 @ p1 - a2 * a2 - L * L) / (2 * a2 * L))
+        if c is None:
+            out.append((None, er.WARN_UNREACH))
+            continue
+        th3 = phi + s_el * math.acos(c)
+        if abs(math.sin(th3 - phi)) < singular_tol:
+            warning = er.WARN_SINGULAR  # stretched or folded
+        s3, c3 = math.sin(th3), math.cos(th3)
+        th2 = math.atan2(p1[1], p1[0]) - math.atan2(a3 * s3 - d4 * c3, a2 + a3 * c3 + d4 * s3)
+        T03 = _dh(th1, d1, a1, dh[0].alfa) @ _dh(th2, 0.0, a2, dh[1].alfa) \
+            @ _dh(th3, 0.0, a3, dh[2].alfa)
+        R = T03[:3, :3].T @ T[:3, :3]  # R36 = Rz(q4) Rx(-90) Rz(q5) Rx(90) Rz(q6)
+        if wrist == "acos":
+            th5 = s_wr * math.acos(max(-1.0, min(1.0, R[2, 2])))
+        else:
+            th5 = s_wr * math.atan2(math.hypot(R[0, 2], R[1, 2]), R[2, 2])
+        s5 = math.sin(th5)
+        if abs(s5) < singular_tol:  # axes 4 and 6 in line: keep the current q4
+            th4 = float(er.inq_verpolt()[3] * cur[3] - er.inq_joint_offset()[3])
+            warning = er.WARN_SINGULAR
+        else:
+            th4 = math.atan2(R[1, 2] / s5, R[0, 2] / s5)
+        M = (_dh(th4, d4, 0.0, dh[3].alfa) @ _dh(th5, 0.0, 0.0, dh[4].alfa))[:3, :3].T \
+            @ R  # = Rz(q6)
+        th6 = math.atan2(M[1, 0], M[0, 0])
+        out.append((np.array([th1, th2, th3, th4, th5, th6]), warning))
+    return out
+
+
+def solve_ur(bTt, dh, wrist, singular_tol):
+    """UR-type arm: wrist point p05 -> q1 (shoulder), q5 (wrist), q6, then q3, q2, q4."""
     d1, a2, a3, d4, d5, d6 = dh[0].d, dh[1].a, dh[2].a, dh[3].d, dh[4].d, dh[5].d
     T = np.linalg.solve(er.inq_bT0(), bTt)
     p05 = T[:3, 3] - d6 * T[:3, 2]
@@ -194,4 +252,8 @@ VARIANTS = {"a": (2, inverse_a), "b": (3, inverse_b), "c": (4, inverse_c),
 @er.hookimpl
 def er_register_kinematics(register):
     for name, (slot, inverse) in VARIANTS.items():
-        register(slot=slot, name=f"UR corpus ({name})", inverse=inverse, configs=8)
+        try:  # labels: a host that knows them (issue 11, item 7)
+            register(slot=slot, name=f"corpus ({name})", inverse=inverse, configs=8,
+                     labels=LABELS)
+        except TypeError:
+            register(slot=slot, name=f"corpus ({name})", inverse=inverse, configs=8)

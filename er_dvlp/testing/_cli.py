@@ -1,0 +1,122 @@
+"""``er-dvlp check``: the conformance run on the command line (added by cli.COMMAND_MODULES).
+
+Units on the command line: mm and degrees. Exit 0 when every property holds, 1 with the
+counterexamples, 2 for bad input, 130 when interrupted (Ctrl-C: the partial table).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from .._format import UsageError, emit_json, resolve_robot
+from ..frames import DEG, RAD
+
+__all__ = ["add_commands", "cmd_check"]
+
+DEFAULT_TOL_DEG = 1e-6 * DEG
+
+
+def add_commands(sub: Any) -> None:
+    """Add the ``check`` parser to the CLI's sub-parsers."""
+    s = sub.add_parser("check", help="property-based conformance run of a kinematics")
+    s.add_argument("file", help="robot file, or the name of a shipped robot")
+    s.add_argument("--kin", type=int, help="Inverse Kinematic No. (default: robot file)")
+    s.add_argument("--examples", type=int, default=100,
+                   help="search examples per property after the sweep (default 100)")
+    s.add_argument("--sweep", type=int, default=10000, metavar="N",
+                   help="random joint vectors of the sweep, plus N/10 at singular and "
+                        "special poses (default 10000; 0: no sweep)")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--property", action="append", help="run only this property")
+    s.add_argument("--tol-mm", type=float, default=1e-6,
+                   help="position tolerance of 'reaches the target', mm (default 1e-6)")
+    s.add_argument("--tol-deg", type=float, default=DEFAULT_TOL_DEG,
+                   help="orientation tolerance, deg (default 1e-6 rad)")
+    s.add_argument("--strict", action="store_true",
+                   help="no tolerance bands (singular, travel limit, reach): the tight "
+                        "tolerance everywhere")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+    s.add_argument("--plugins", action="append", metavar="PATH",
+                   help="plugin file or folder (repeatable)")
+    s.add_argument("--no-entry-points", action="store_true",
+                   help="do not load plugins of installed distributions")
+    s.add_argument("--json", action="store_true")
+    s.set_defaults(func=cmd_check)
+
+
+def _flags(args: argparse.Namespace) -> list[str]:
+    """Every flag of the run that changes what it checks (for the reproduce lines)."""
+    out = [f"--plugins {p}" for p in args.plugins or ()]
+    if args.no_entry_points:
+        out.append("--no-entry-points")
+    if args.tol_mm != 1e-6:
+        out.append(f"--tol-mm {args.tol_mm!r}")
+    if args.tol_deg != DEFAULT_TOL_DEG:
+        out.append(f"--tol-deg {args.tol_deg!r}")
+    if args.strict:
+        out.append("--strict")
+    return out
+
+
+def _validate(args: argparse.Namespace) -> None:
+    if args.examples < 1:
+        raise UsageError(f"--examples {args.examples}: give at least 1 example per property")
+    if args.sweep < 0:
+        raise UsageError(f"--sweep {args.sweep}: give 0 (no sweep) or more joint vectors")
+    for opt, v in (("--tol-mm", args.tol_mm), ("--tol-deg", args.tol_deg)):
+        if not (math.isfinite(v) and v > 0):
+            raise UsageError(f"{opt} {v}: a tolerance is a finite number > 0")
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    from . import PROPERTIES, Tolerance, check_kinematics, format_report, report_json
+
+    _validate(args)
+    names = args.property or list(PROPERTIES)
+    done: dict[str, int] = {}
+    tty = sys.stderr.isatty()
+
+    def progress(name: str, i: int, n: int) -> None:
+        if args.quiet or done.get(name) == i:
+            return
+        first = name not in done
+        done[name] = i
+        base = name.split(" ")[0]
+        k = names.index(base) if base in names else 0
+        if tty:
+            frac = i / n if n else 1.0
+            bar = "#" * int(30 * frac)
+            sys.stderr.write(f"\r[{bar:<30}] {name:<32} {i:>5}/{n} ({k + 1}/{len(names)})")
+        elif first:  # a log, not a redrawn bar
+            sys.stderr.write(f"checking {name} ({k + 1}/{len(names)}, {n} examples)\n")
+        sys.stderr.flush()
+
+    tol = Tolerance(mm=args.tol_mm, rad=args.tol_deg * RAD, strict=args.strict)
+    robot = resolve_robot(args.file)
+    flags = _flags(args)
+    try:
+        report = check_kinematics(robot, args.kin, plugins=args.plugins or (),
+                                  examples=args.examples, seed=args.seed, properties=names,
+                                  entry_points=False if args.no_entry_points else None,
+                                  progress=progress, tol=tol, sweep=args.sweep, flags=flags)
+    except KeyboardInterrupt:
+        if not args.quiet and tty:
+            sys.stderr.write("\n")
+        print("interrupted", file=sys.stderr)
+        return 130
+    if not args.quiet and tty:
+        sys.stderr.write("\n")
+    command = (f"er-dvlp check {robot} --kin {report.number} " + " ".join(flags)
+               + f" --examples {args.examples} --sweep {args.sweep} --seed {args.seed}"
+               ).replace("  ", " ")
+    if args.json:
+        emit_json(report_json(report, command))
+    else:
+        print(format_report(report, command))
+    if report.interrupted:
+        print("interrupted", file=sys.stderr)
+        return 130
+    return 0 if report.passed else 1
