@@ -14,7 +14,7 @@ from pathlib import Path
 
 from . import check_kinematics
 
-__all__ = ["MUTANTS", "Mutant", "kill_rate", "mutant_source"]
+__all__ = ["MUTANTS", "Mutant", "kill_rate", "mutant_source", "plugin_source"]
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -82,6 +82,16 @@ ROBOTS = {
 ENTRY = {"kuka": "inv_kin_user_10.py", "scara": "inv_kin_user_11.py"}
 
 
+def plugin_source(entry_file: str) -> str:
+    """One self-contained plugin file: the cores (user_kin/inv_user.py) plus the entry
+    ``entry_file`` (``inv_kin_user_10.py`` ...), the relative import dissolved."""
+    core = (ROOT / "user_kin" / "inv_user.py").read_text(encoding="utf-8")
+    entry = (ROOT / "user_kin" / entry_file).read_text(encoding="utf-8")
+    entry = entry.replace("from . import inv_user\n", "").replace("inv_user.", "")
+    entry = entry.replace("from __future__ import annotations\n", "")
+    return core + "\n\n" + entry
+
+
 def mutant_source(m: Mutant | None, family: str = "kuka") -> str:
     """One plugin file: the cores plus the family's entry, with the mutant's bug."""
     core = (ROOT / "user_kin" / "inv_user.py").read_text(encoding="utf-8")
@@ -95,7 +105,8 @@ def mutant_source(m: Mutant | None, family: str = "kuka") -> str:
     return core + "\n\n" + entry
 
 
-def kill_rate(examples: int = 100, seed: int = 0) -> list[dict[str, object]]:
+def kill_rate(examples: int = 100, seed: int = 0, sweep: int = 10000
+              ) -> list[dict[str, object]]:
     """Check every mutant; a row per mutant with the property that caught it."""
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -105,7 +116,7 @@ def kill_rate(examples: int = 100, seed: int = 0) -> list[dict[str, object]]:
             caught_by, robot_used = None, None
             for robot, kin in ROBOTS[m.family]:
                 report = check_kinematics(ROOT / robot, kin, plugins=[path],
-                                          examples=examples, seed=seed,
+                                          examples=examples, seed=seed, sweep=sweep,
                                           entry_points=False, stop_on_failure=True)
                 if not report.passed:
                     caught_by = report.failures[0]

@@ -1,0 +1,185 @@
+"""Mutation testing of the conformance kit: generic operators on a plugin's source.
+
+Operators (on the AST of the functions named): swap ``+``/``-``, swap ``*``/``/``, swap
+``<``/``<=`` (and ``>``/``>=``), perturb a numeric constant, swap the arguments of
+``atan2``, drop a unary minus. A mutant counts when the brute-force oracle proves it
+wrong: ``n`` random joint vectors in the ranges, their frames by FK, and the mutant must
+give back the original joints among its reached configurations, with every OK
+configuration reproducing its target (1e-4 mm / 1e-4 rad: far above rounding). The kill
+rate is the share of those mutants that ``check_kinematics`` fails; mutants the kit fails
+and the oracle does not are listed for a look (an edge bug, or a false alarm).
+"""
+
+from __future__ import annotations
+
+import ast
+import tempfile
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["OPERATORS", "Site", "mutants", "mutate", "oracle", "run_mutants"]
+
+SWAP = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult}
+CMP = {ast.Lt: ast.LtE, ast.LtE: ast.Lt, ast.Gt: ast.GtE, ast.GtE: ast.Gt}
+OPERATORS = ("swap +/-", "swap */ /", "swap < / <=", "perturb constant", "swap atan2 args",
+             "drop unary minus")
+
+
+@dataclass(frozen=True)
+class Site:
+    """One place a mutation applies: the operator, the n-th matching node, its line."""
+
+    operator: str
+    index: int
+    line: int
+    function: str
+
+    @property
+    def name(self) -> str:
+        return f"{self.operator} in {self.function} (line {self.line})"
+
+
+def _kind(node: ast.AST) -> str | None:
+    if isinstance(node, ast.BinOp) and type(node.op) in (ast.Add, ast.Sub):
+        return "swap +/-"
+    if isinstance(node, ast.BinOp) and type(node.op) in (ast.Mult, ast.Div):
+        return "swap */ /"
+    if isinstance(node, ast.Compare) and len(node.ops) == 1 and type(node.ops[0]) in CMP:
+        return "swap < / <="
+    if isinstance(node, ast.Constant) and type(node.value) in (int, float) \
+            and not isinstance(node.value, bool):
+        return "perturb constant"
+    if isinstance(node, ast.Call) and len(node.args) == 2 and (
+            (isinstance(node.func, ast.Attribute) and node.func.attr == "atan2")
+            or (isinstance(node.func, ast.Name) and node.func.id == "atan2")):
+        return "swap atan2 args"
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+        return "drop unary minus"
+    return None
+
+
+def _walk(tree: ast.Module, functions: Sequence[str]) -> list[tuple[ast.AST, str]]:
+    """Every mutable node inside the named top-level functions, in source order."""
+    out = []
+    for fn in tree.body:
+        if isinstance(fn, ast.FunctionDef) and fn.name in functions:
+            for node in ast.walk(fn):
+                if _kind(node) is not None:
+                    out.append((node, fn.name))
+    return out
+
+
+def mutants(source: str, functions: Sequence[str]) -> list[Site]:
+    """Every mutation site of ``source`` inside ``functions``."""
+    tree = ast.parse(source)
+    return [Site(str(_kind(n)), i, getattr(n, "lineno", 0), f)
+            for i, (n, f) in enumerate(_walk(tree, functions))]
+
+
+def mutate(source: str, functions: Sequence[str], site: Site) -> str:
+    """The source with the one mutation of ``site`` applied."""
+    tree = ast.parse(source)
+    node, _ = _walk(tree, functions)[site.index]
+    if isinstance(node, ast.BinOp):
+        node.op = SWAP[type(node.op)]()
+    elif isinstance(node, ast.Compare):
+        node.ops = [CMP[type(node.ops[0])]()]
+    elif isinstance(node, ast.Constant):
+        v = node.value
+        node.value = (v + 1) if isinstance(v, int) else (v * 1.01 if v != 0 else 0.01)
+    elif isinstance(node, ast.Call):
+        node.args = node.args[::-1]
+    elif isinstance(node, ast.UnaryOp):
+        parent = _parent(tree, node)
+        for field, value in ast.iter_fields(parent):
+            if value is node:
+                setattr(parent, field, node.operand)
+            elif isinstance(value, list):
+                setattr(parent, field, [node.operand if x is node else x for x in value])
+    return ast.unparse(ast.fix_missing_locations(tree))
+
+
+def _parent(tree: ast.AST, child: ast.AST) -> ast.AST:
+    for node in ast.walk(tree):
+        for c in ast.iter_child_nodes(node):
+            if c is child:
+                return node
+    raise ValueError("node not in tree")
+
+
+def oracle(host: Any, number: int, n: int = 10000, seed: int = 0) -> str:
+    """Brute force: "" when ``n`` random round trips hold, else what went wrong."""
+    from ..frames import rotation_angle
+    from ..warnings import Warn
+    from .strategies import sampling_box
+
+    r = host.robot
+    rng = np.random.default_rng(seed)
+    lo, hi = sampling_box(r)
+    Q = rng.uniform(lo, hi, (n, r.dofs))
+    T = host.forward(Q)
+    try:
+        res = host.inverse(T, number=number)
+    except Exception as exc:  # a mutant may break anything
+        return f"error: {str(exc).splitlines()[0][:100]}"
+    q, w = res.q, res.warnings
+    reached = np.isin(w, [int(Warn.OK), int(Warn.SINGULAR), int(Warn.SWE_EXCEED)])
+    d = np.abs(q - Q[:, None, :])
+    d = np.where(r.rotary, np.abs(np.angle(np.exp(1j * (q - Q[:, None, :])))), d)
+    found = (np.nan_to_num(d, nan=np.inf).max(axis=-1) < 1e-6) & reached
+    if not found.any(axis=1).all():
+        i = int(np.flatnonzero(~found.any(axis=1))[0])
+        return f"round trip {i}: the original joints are not among the reached configurations"
+    ok = (w == int(Warn.OK)) & np.all(np.isfinite(q), axis=-1)
+    if ok.any():
+        F = host.forward(q[ok])
+        Tt = np.broadcast_to(T[:, None], (*q.shape[:2], 4, 4))[ok]
+        dp = np.linalg.norm(F[:, :3, 3] - Tt[:, :3, 3], axis=1)
+        da = rotation_angle(F, Tt) if r.dofs >= 4 else np.zeros(len(F))
+        if (dp > 1e-4).any() or (da > 1e-4).any():
+            return f"an OK configuration misses its target by {dp.max():.3g} mm"
+    return ""
+
+
+def run_mutants(source: str, functions: Sequence[str], robot: str | Path, number: int,
+                sample: int | None = None, seed: int = 0, oracle_n: int = 10000,
+                check: Callable[[Path], Any] | None = None) -> list[dict[str, Any]]:
+    """Oracle and kit on a sample of the mutants of ``source``; a row per mutant:
+    site, oracle verdict ("" = not proven wrong), kit verdict (the failing property or
+    "" when it passes). ``check(path)`` runs the kit on a plugin file (default:
+    ``check_kinematics`` at the default budget)."""
+    from ..host import Host
+    from . import check_kinematics
+
+    sites = mutants(source, functions)
+    rng = np.random.default_rng(seed)
+    if sample is not None and sample < len(sites):
+        sites = [sites[i] for i in sorted(rng.choice(len(sites), sample, replace=False))]
+
+    def default_check(path: Path) -> Any:
+        return check_kinematics(robot, number, plugins=[path], entry_points=False,
+                                stop_on_failure=True)
+
+    check = check or default_check
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k, site in enumerate(sites):
+            path = Path(tmp) / f"mutant_{k}.py"
+            path.write_text(mutate(source, functions, site), encoding="utf-8")
+            try:
+                host = Host(robot, plugins=[path], entry_points=False)
+                verdict = oracle(host, number, oracle_n, seed)
+            except Exception as exc:
+                verdict = f"error: {str(exc).splitlines()[0][:100]}"
+            try:
+                report = check(path)
+                kit = "" if report.passed else report.failures[0].name
+            except Exception as exc:
+                kit = f"error: {type(exc).__name__}"
+            rows.append({"site": site.name, "operator": site.operator, "oracle": verdict,
+                         "kit": kit})
+    return rows
