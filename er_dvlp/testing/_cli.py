@@ -109,7 +109,8 @@ def cmd_check(args: argparse.Namespace) -> int:
         return 130
     if not args.quiet and tty:
         sys.stderr.write("\n")
-    command = (f"er-dvlp check {robot} --kin {report.number} " + " ".join(flags)
+    only = " ".join(f"--property {n}" for n in args.property or ())
+    command = (f"er-dvlp check {robot} --kin {report.number} " + " ".join(flags) + " " + only
                + f" --examples {args.examples} --sweep {args.sweep} --seed {args.seed}"
                ).replace("  ", " ")
     if args.json:

@@ -132,9 +132,17 @@ def _cx_lines(report: CheckReport, cx: Counterexample) -> list[str]:
     flags = " ".join(f for f in report.flags if not f.startswith("--tol")
                      and f != "--strict")
     out.append("  reproduce:           er-dvlp ik " + robot + " --pose "
-               + " ".join(repr(float(v)) for v in pose) + f" --kin {report.number}"
+               + " ".join(_exact(v) for v in pose) + f" --kin {report.number}"
                + (f" {flags}" if flags else ""))
     return out
+
+
+def _exact(v: float) -> str:
+    """The shortest decimal that reads back as exactly ``v``, without an exponent (an
+    argument such as -1e-13 would read as an option)."""
+    import numpy as np
+
+    return str(np.format_float_positional(float(v), unique=True, trim="-"))
 
 
 def report_json(report: CheckReport, command: str) -> dict[str, Any]:

@@ -118,8 +118,16 @@ def sweep(host: Any, number: int, names: Sequence[str], tol: Tolerance, random: 
     if random + special <= 0:
         return out
     ex = _examples(host, random, special, seed)
-    T = np.concatenate([np.stack([e[1] for e in ex["q"]]), np.stack([e[1] for e in ex["w"]]),
-                        np.stack(ex["any"]), np.stack(ex["far"])])
+    needed = {KIND[n] for n in names if KIND.get(n)}
+    if not needed:
+        return out
+    TQ = np.stack([e[1] for e in ex["q"]])
+    parts = [TQ if "q" in needed else (TQ[random:] if "s" in needed else TQ[:0])]
+    if "robust" in needed and "q" not in needed:
+        parts.append(TQ[:len(ex["robust"])])
+    parts += [np.stack([e[1] for e in ex["w"]])] if "w" in needed else []
+    parts += [np.stack(ex[k]) for k in ("any", "far") if k in needed]
+    T = np.concatenate(parts)
     out.targets = len(T)
     with _batch_answers(host, number, T):
         for q, Tq in ex["q"]:  # never-unreach-singular finds the frame of its joints
