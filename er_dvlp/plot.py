@@ -136,7 +136,10 @@ def save_configs(host: Host, bTt: ArrayLike, path: str | Path, number: int | Non
     warning (unreachable ones drawn as the solver's best effort, greyed)."""
     plt = _mpl()
     res = host.inverse(bTt, number=number)
-    labels = config_labels(res.number, res.configs)
+    # the plugin's own labels (register(..., labels=[...])) where it gives them
+    own = getattr(res, "labels", None) or getattr(host.entry(res.number), "labels", None)
+    labels = list(own) if own and len(own) >= res.configs else \
+        config_labels(res.number, res.configs)
     n = res.configs
     cols = 4 if n > 4 else n
     rows = int(np.ceil(n / cols))
