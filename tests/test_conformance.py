@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
@@ -24,9 +25,11 @@ CORRECT = [("kr125_dh", 11), ("kr125_universal", 10), ("kr125_universal", 17),
 
 @pytest.mark.parametrize("name, kin", CORRECT)
 def test_the_kit_passes_on_correct_solvers(name, kin):
-    report = check_kinematics(ROBOTS / f"{name}.toml", kin, examples=30, seed=1)
+    report = check_kinematics(ROBOTS / f"{name}.toml", kin, examples=30, seed=1, sweep=500)
     assert report.passed, format_report(report)
     assert len(report.results) == len(PROPERTIES)
+    assert report.sweep_targets > 500  # the sweep ran, and is counted per property
+    assert sum(r.sweep for r in report.results) > 0
 
 
 @pytest.mark.parametrize("series, sid", [("kuka-universal", "08"), ("kuka-dh", "08"),
@@ -36,15 +39,15 @@ def test_the_kit_passes_on_the_last_tutorial_stages(series, sid):
 
     s = tut.stage(series, sid)
     report = check_kinematics(s.robot, None, plugins=[s.path], examples=25,
-                              entry_points=False,
+                              entry_points=False, sweep=300,
                               properties=["ok-reaches-target", "original-among-ok",
                                           "distinct-configurations", "unreach-far",
                                           "swe-exactly", "robust"])
     assert report.passed, format_report(report)
 
 
-def test_every_injected_bug_is_caught_with_the_default_budget():
-    rows = kill_rate()
+def test_every_injected_bug_is_caught_with_the_default_search_budget():
+    rows = kill_rate(sweep=0)  # the search alone (the sweep only adds catches)
     missed = [r["mutant"] for r in rows if not r["killed"]]
     assert not missed
     assert len(rows) == len(MUTANTS) >= 12
@@ -60,7 +63,7 @@ def test_the_unmutated_harness_passes_so_every_kill_is_the_bug(tmp_path, family)
     plugin.write_text(src)
     for robot, kin in MUTANT_ROBOTS[family]:
         report = check_kinematics(ROOT / robot, kin, plugins=[plugin], entry_points=False,
-                                  examples=30)
+                                  examples=30, sweep=500)
         assert report.passed, format_report(report)
 
 
@@ -68,39 +71,47 @@ def test_counterexample_is_shrunk_and_readable(tmp_path):
     bad = next(m for m in MUTANTS if m.name.startswith("missing l6z"))
     plugin = tmp_path / "bad.py"
     plugin.write_text(mutant_source(bad, "kuka"))
-    report = check_kinematics(ROBOTS / "kr125_universal.toml", 11, plugins=[plugin],
-                              entry_points=False, examples=100,
-                              properties=["ok-reaches-target"])
-    (res,) = report.failures
-    cx = res.counterexample
-    assert cx.config is not None and cx.q is not None
-    # shrinking leaves simple joint values: most of them zero or a range end
-    r = report.robot
-    simple = np.isclose(cx.q, 0) | np.isclose(cx.q, r.lower) | np.isclose(cx.q, r.upper)
-    assert simple.sum() >= 4
-    text = format_report(report)
-    assert "counterexample for ok-reaches-target" in text and "er-dvlp ik" in text
+    for sweep in (0, 2000):  # found by the search, then by the sweep
+        report = check_kinematics(ROBOTS / "kr125_universal.toml", 11, plugins=[plugin],
+                                  entry_points=False, examples=100, sweep=sweep,
+                                  properties=["ok-reaches-target"])
+        (res,) = report.failures
+        assert res.found_in == ("search" if sweep == 0 else "sweep")
+        cx = res.counterexample
+        assert cx.config is not None and cx.q is not None
+        # shrunk toward round degree values: whole or half degrees, or a range end
+        r = report.robot
+        deg = np.degrees(cx.q)
+        simple = np.isclose(deg * 2, np.round(deg * 2)) | np.isclose(cx.q, r.lower) \
+            | np.isclose(cx.q, r.upper)
+        assert simple.all(), deg
+        assert res.worst is not None and res.worst.extra["miss"] >= cx.extra["miss"]
+        text = format_report(report)
+        assert "counterexample for ok-reaches-target" in text and "er-dvlp ik" in text
 
 
 def test_cli_check_exit_codes_and_table(tmp_path):
     good = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "sr6_dh", "--kin", "13",
-                           "--examples", "15", "--quiet"], capture_output=True, text=True,
-                          cwd=ROOT)
+                           "--examples", "15", "--sweep", "300", "--quiet"],
+                          capture_output=True, text=True, cwd=ROOT)
     assert good.returncode == 0, good.stdout + good.stderr
-    assert "10 passed, 0 failed" in good.stdout
+    assert f"{len(PROPERTIES)} passed, 0 failed" in good.stdout
     bad = next(m for m in MUTANTS if m.name == "SCARA: missing l4z")
     plugin = tmp_path / "bad.py"
     plugin.write_text(mutant_source(bad, "scara"))
     p = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "sr6_dh", "--kin", "12",
                         "--plugins", str(plugin), "--no-entry-points", "--examples", "30",
-                        "--seed", "3"], capture_output=True, text=True, cwd=ROOT)
+                        "--sweep", "300", "--seed", "3"], capture_output=True, text=True,
+                       cwd=ROOT)
     assert p.returncode == 1
     assert "FAILED" in p.stdout and "joints (deg/mm)" in p.stdout
     assert "er-dvlp check" in p.stdout and "--seed 3" in p.stdout
+    assert "--no-entry-points" in p.stdout.split("reproduce:")[1].splitlines()[0]
     assert "checking ok-reaches-target" in p.stderr  # progress on a non-terminal
     j = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "sr6_dh", "--kin", "12",
                         "--plugins", str(plugin), "--no-entry-points", "--examples", "30",
-                        "--json", "--quiet"], capture_output=True, text=True, cwd=ROOT)
+                        "--sweep", "300", "--json", "--quiet"], capture_output=True, text=True,
+                       cwd=ROOT)
     out = json.loads(j.stdout)
     assert out["passed"] is False and j.returncode == 1
 
@@ -109,11 +120,19 @@ def test_pytest_plugin_runs_the_properties_as_tests(tmp_path):
     (tmp_path / "test_mine.py").write_text(
         "def test_fixtures(er_robot, er_host, er_kin):\n"
         "    assert er_robot.dofs == 4 and er_kin == 13\n")
-    p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                        "--er-robot", str(ROBOTS / "sr6_dh.toml"), "--er-kin", "13",
-                        "--er-examples", "10"], capture_output=True, text=True, cwd=tmp_path)
+    (tmp_path / "robot.toml").write_text((ROBOTS / "sr6_dh.toml").read_text().replace(
+        "bodies/", str(ROBOTS / "bodies") + "/"))
+    p = subprocess.run([sys.executable, "-m", "pytest", "-v", "-p", "no:cacheprovider",
+                        "--er-robot", "robot.toml", "--er-kin", "13",
+                        "--er-examples", "10", "--er-sweep", "200"], capture_output=True,
+                       text=True, cwd=tmp_path, env={**os.environ, "XDG_CACHE_HOME":
+                                                     str(tmp_path / "cache")})
     assert p.returncode == 0, p.stdout + p.stderr
-    assert "11 passed" in p.stdout  # 10 properties and the user's own test
+    n = len(PROPERTIES) + 1  # the properties and the user's own test
+    assert f"{n} passed" in p.stdout and f"collected {n} items" in p.stdout
+    assert "er[ok-reaches-target] PASSED" in p.stdout  # readable node ids
+    assert not (tmp_path / ".hypothesis").exists()  # kept out of the user's folder
+    assert (tmp_path / "cache" / "er_dvlp" / "hypothesis").exists()
     plain = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"],
                            capture_output=True, text=True, cwd=tmp_path)
     assert "1 skipped" in plain.stdout  # no --er-robot: the fixtures skip
@@ -162,7 +181,7 @@ def test_stable_labels_catches_a_plugin_that_swaps_configurations(tmp_path):
         "def er_register_kinematics(register):\n"
         "    register(slot=9, name='DLL #8 swapper', inverse=inverse, configs=8)\n")
     report = check_kinematics(ROBOTS / "kr125_universal.toml", 9, plugins=[plugin],
-                              entry_points=False, examples=100,
+                              entry_points=False, examples=100, sweep=0,
                               properties=["stable-labels", "ok-reaches-target"])
     by = {r.name: r for r in report.results}
     assert by["ok-reaches-target"].passed  # every answer is right ...
@@ -176,22 +195,23 @@ def test_the_kit_finds_the_reports_upright_projection_in_the_scara_stages():
 
     s = tut.stage("scara-dh", "06")
     stage = check_kinematics(s.robot, None, plugins=[s.path], entry_points=False,
-                             examples=100, properties=["ok-on-any-target"])
+                             examples=100, properties=["ok-on-any-target"], sweep=1000)
     assert not stage.passed
     cx = stage.failures[0].counterexample
     assert er.rotation_angle(np.eye(4), cx.target) > 1e-3  # a tilted target
     final = check_kinematics(ROBOTS / "sr6_dh.toml", 13, examples=100,
-                             properties=["ok-on-any-target"])
+                             properties=["ok-on-any-target"], sweep=1000)
     assert final.passed
 
 
 def test_cli_check_takes_the_solvers_tolerances():
     p = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "kr125_dh", "--kin", "14",
                         "--tol-mm", "0.1", "--tol-deg", "0.1", "--examples", "20", "--quiet",
+                        "--sweep", "100",
                         "--property", "ok-reaches-target", "--property", "ok-on-any-target"],
                        capture_output=True, text=True, cwd=ROOT)
     assert p.returncode == 0, p.stdout + p.stderr
     strict = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "kr125_dh", "--kin",
-                             "14", "--examples", "20", "--quiet", "--property",
+                             "14", "--examples", "20", "--sweep", "100", "--quiet", "--property",
                              "ok-on-any-target"], capture_output=True, text=True, cwd=ROOT)
     assert strict.returncode == 1  # its 0.1 mm OKs miss a 1e-6 mm tolerance

@@ -104,7 +104,7 @@ def _examples(host: Any, random: int, special: int, seed: int) -> dict[str, list
     far[:, :3, 3] = r.base[:3, 3] + rng.uniform(2.0, 10.0, (m, 1)) * reach * d
     return {"q": list(zip(QS, TQ, strict=True)), "s": list(S),
             "w": list(zip(W, TW, strict=True)), "any": list(A), "far": list(far),
-            "robust": list(TQ[: min(len(TQ), 200)])}
+            "robust": list(TQ[: min(len(TQ), 100)])}
 
 
 def sweep(host: Any, number: int, names: Sequence[str], tol: Tolerance, random: int = 10000,

@@ -78,7 +78,9 @@ SWEEPING = [False]
 
 def assume(condition: Any) -> bool:
     """``hypothesis.assume`` inside the search, :class:`NotApplicable` in the sweep."""
-    if SWEEPING[0]:
+    from hypothesis.control import currently_in_test_context
+
+    if SWEEPING[0] or not currently_in_test_context():
         if not condition:
             raise NotApplicable
         return True
@@ -172,7 +174,7 @@ def _ok_means_reached(host: Host, number: int, T: Array, q: Array | None, name: 
             continue  # inside the singular band: a precision miss
         hint = tp.singular_hint(host, res.q[k]) if band else ""
         if tol.strict and not band and tp.ok_allowance(
-                Tolerance(), Tolerance(mm=tol.mm, rad=tol.rad), res.q[k], q)[2]:
+                host, Tolerance(mm=tol.mm, rad=tol.rad), res.q[k], q)[2]:
             hint = "(inside the singular band: it passes without --strict)"
         raise PropertyFailed(Counterexample(
             name, T, q, k, f"FK(q_{k}) = target within {mm:g} mm / {rad:g} rad"
@@ -440,7 +442,11 @@ def _wide(host: Host) -> st.SearchStrategy[Any]:
 def robust(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
     T = ex
     copy = T.copy()
-    a = _solve(host, number, T, "robust")
+    try:  # two fresh calls (a batch answer may differ from a single one in the last bit)
+        a = host.inverse(T, number=number)
+    except ErDvlpError as exc:
+        raise PropertyFailed(Counterexample("robust", T, None, None, "an answer", "an error",
+                                            str(exc).splitlines()[0])) from None
     if not np.array_equal(T, copy):
         raise PropertyFailed(Counterexample("robust", copy, None, None, "the target unchanged",
                                             "it was changed", "the call mutated its input"))

@@ -1,0 +1,190 @@
+"""The tolerance policy, the singular poses of any arm, the sweep and the check command:
+no false alarm where floating point makes several answers right, no blind spot at the
+singular poses of an arm the families' formulas do not know."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+from conftest import ROBOTS, ROOT
+
+import er_dvlp as er
+from er_dvlp.cli import main
+from er_dvlp.testing import (
+    PROPERTIES,
+    Tolerance,
+    _singular,
+    _tolerance,
+    check_kinematics,
+    format_report,
+)
+from er_dvlp.testing import properties as props
+
+CORPUS = ROOT / "tests" / "plugins" / "corpus" / "closed_form.py"
+
+
+def corpus_variant(tmp_path, old: str, new: str):
+    """The corpus plugin with one text replaced (a plugin written another way), in a
+    file of its own name (a module name is imported once per process)."""
+    src = CORPUS.read_text()
+    assert old in src, old
+    path = tmp_path / f"variant_{abs(hash((old, new)))}.py"
+    path.write_text(src.replace(old, new))
+    return path
+
+
+def test_a_textbook_acos_wrist_passes_inside_the_singular_band_and_fails_strict(tmp_path):
+    # acos at q5 = 0 has an error of sqrt(eps) rad: with no Singular flag there the OK
+    # answer misses by ~3e-6 mm (the report's case); the band accepts it, --strict not
+    plugin = corpus_variant(tmp_path, "SINGULAR_TOL = 1e-7", "SINGULAR_TOL = 1e-13")
+    h = er.Host(ROBOTS / "kr125_dh.toml", plugins=[plugin], entry_points=False)
+    q = np.radians([10.0, 20.0, -30.0, 40.0, 0.0, 60.0])
+    T = h.forward(q)
+    res = h.inverse(T, number=3)  # variant (b): acos
+    misses = [np.linalg.norm(h.forward(res.q[k])[:3, 3] - T[:3, 3])
+              for k in range(8) if res.warnings[k] == er.WARN_OK]
+    assert max(misses) > 1e-6  # the false alarm of a tight tolerance
+    assert float(_tolerance.singularity(h, q)) < _tolerance.SINGULAR_BAND
+    ex = (q, T)
+    props.ok_reaches_target(h, 3, ex, Tolerance())  # inside the band: no failure
+    with pytest.raises(props.PropertyFailed, match="passes without --strict"):
+        props.ok_reaches_target(h, 3, ex, Tolerance(strict=True))
+
+
+def test_a_miss_beyond_the_band_names_the_singularity_and_the_fix(tmp_path):
+    # a wrist that ignores q5's sign near 0 misses by mm: the band does not excuse it
+    plugin = corpus_variant(tmp_path, "th6 = math.atan2(M[1, 0], M[0, 0])",
+                            "th6 = math.atan2(M[1, 0], M[0, 0]) + 1e-3 * (abs(s5) < 1e-3)")
+    h = er.Host(ROBOTS / "kr125_dh.toml", plugins=[plugin], entry_points=False)
+    q = np.radians([10.0, 20.0, -30.0, 40.0, 0.0, 60.0])
+    q[4] = 3e-7  # rad: above the plugin's Singular flag, inside the singular band
+    with pytest.raises(props.PropertyFailed) as exc:
+        props.ok_reaches_target(h, 2, (q, h.forward(q)), Tolerance())
+    assert "singularity" in exc.value.cx.error and "atan2" in exc.value.cx.error
+    assert "WARN_SINGULAR" in exc.value.cx.error
+
+
+def test_a_joint_one_ulp_beyond_its_limit_is_inside_the_limit_band(tmp_path):
+    # a range test that computes a joint at its limit 1 ulp outside says SWE Exceed
+    plugin = corpus_variant(
+        tmp_path, "    q = np.angle(np.exp(1j * q))\n    return er.rob_kin_chk_travel_range(q)",
+        "    q = np.angle(np.exp(1j * q))\n    hi = np.radians([185, 93, 58, 350, 120, 350])\n"
+        "    q = np.where(np.abs(q - hi) < 1e-12, np.nextafter(hi, 9.0), q)\n"
+        "    q, inside = er.rob_kin_chk_travel_range(q)\n"
+        "    return q, inside and bool(np.all(q <= hi))  # its own strict test")
+    h = er.Host(ROBOTS / "kr125_dh.toml", plugins=[plugin], entry_points=False)
+    q = np.radians([10.0, 93.0, -30.0, 40.0, 50.0, 60.0])  # axis 2 at its upper end
+    res = h.inverse(h.forward(q), number=2)
+    assert er.WARN_SWE_EXCEED in res.warnings.tolist()
+    for name in ("original-among-ok", "swe-exactly"):
+        ex = (q, h.forward(q))
+        PROPERTIES[name].check(h, 2, ex, Tolerance())
+    with pytest.raises(props.PropertyFailed, match="SWE Exceed"):
+        PROPERTIES["original-among-ok"].check(h, 2, (q, h.forward(q)), Tolerance(strict=True))
+
+
+def test_swe_exactly_names_the_axis_its_value_and_its_range(tmp_path):
+    plugin = corpus_variant(tmp_path, "        q, inside = to_joints(theta)\n        if wrap:",
+                            "        q, inside = to_joints(theta)\n        inside = True\n"
+                            "        if wrap:")
+    h = er.Host(ROBOTS / "kr125_dh.toml", plugins=[plugin], entry_points=False)
+    q = np.radians([0.0, 20.0, -30.0, 40.0, 50.0, 60.0])
+    q[1] = np.radians(120.0)  # outside -40..93, no +-360 alternative inside
+    with pytest.raises(props.PropertyFailed) as exc:
+        props.swe_exactly(h, 2, (q, h.forward(q)), Tolerance())
+    assert re.search(r"axis (\d) = [-\d.]+ deg lies outside its range \[[-\d]+, \d+\] deg",
+                     exc.value.cx.error), exc.value.cx.error
+
+
+def test_singular_poses_of_an_arm_no_family_formula_knows():
+    h = er.Host(ROBOTS / "ur5_dh.toml", entry_points=False)
+    S = _singular.numeric_singular(h)
+    assert len(S) >= 50
+    assert float(_tolerance.singularity(h, S).max()) < 1e-9
+    assert _singular.numeric_singular(h) is S  # cached per robot
+    kr = er.Host(ROBOTS / "kr125_dh.toml")
+    axis3 = np.degrees(_singular.special_values(kr)[2])
+    # multiples of 90, the range ends and the stretched elbow (-90 + atan(45/1000))
+    stretched = -90.0 + np.degrees(np.arctan2(45.0, 1000.0))
+    for v in (-90.0, 0.0, -210.0, 58.0, stretched):
+        assert np.isclose(axis3, v, atol=1e-5).any(), (v, axis3)
+
+
+def test_a_ur_plugin_that_calls_its_upright_pose_unreach_is_caught(tmp_path):
+    # the report's blind spot: a reach test with no slack where the wrist point lies on
+    # the shoulder's cylinder (the upright pose); the correct corpus plugin passes
+    bad = corpus_variant(tmp_path, "        c = _clip(d4 / r) if r > 0 else None",
+                         "        c = d4 / r if r > 0 and d4 / r <= 1.0 else None")
+    h = er.Host(ROBOTS / "ur5_dh.toml", plugins=[bad], entry_points=False)
+    upright = np.radians([0.0, -90.0, 0.0, -90.0, 0.0, 0.0])
+    assert (h.inverse(h.forward(upright), number=2).warnings == er.WARN_UNREACH).all()
+    report = check_kinematics(ROBOTS / "ur5_dh.toml", 2, plugins=[bad], entry_points=False,
+                              properties=["never-unreach-singular"])  # default budget
+    assert not report.passed
+    cx = report.failures[0].counterexample
+    assert cx.got == "every configuration Unreach" and cx.config is None
+    good = check_kinematics(ROBOTS / "ur5_dh.toml", 2, plugins=[CORPUS], entry_points=False,
+                            properties=["never-unreach-singular"])
+    assert good.passed, format_report(good)
+
+
+def test_the_stretched_arm_reach_test_is_inside_the_reach_band():
+    # the finished KUKA plugin's rr > l2 + l3 rounds to Unreach at some stretched poses:
+    # excused (the bent arm is reached), but not with --strict
+    h = er.Host(ROBOTS / "kr125_dh.toml")
+    stretched = -np.pi / 2 + np.arctan2(45.0, 1000.0)
+    hits = 0
+    for q2 in np.radians(np.arange(-40.0, 93.0, 1.0)):
+        q = np.array([1.43366213, q2, stretched, 0.0, 0.0, 0.0])
+        res = h.inverse(h.forward(q), number=11)
+        if (res.warnings == er.WARN_UNREACH).all():
+            hits += 1
+            props.never_unreach_singular(h, 11, q, Tolerance())
+            with pytest.raises(props.PropertyFailed):
+                props.never_unreach_singular(h, 11, q, Tolerance(strict=True))
+    assert hits > 0
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--examples", "0"], "--examples 0"), (["--examples", "-5"], "--examples -5"),
+    (["--tol-mm", "nan"], "--tol-mm nan"), (["--tol-deg", "inf"], "--tol-deg inf"),
+    (["--sweep", "-1"], "--sweep -1")])
+def test_check_refuses_bad_budgets_and_tolerances(capsys, argv, needle):
+    assert main(["check", "sr6_dh", "--kin", "13", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and needle in err and "Traceback" not in err
+
+
+def test_ctrl_c_during_check_prints_the_partial_table_and_exits_130(capsys, monkeypatch):
+    real = PROPERTIES["distinct-configurations"]
+
+    def interrupted(*a):
+        raise KeyboardInterrupt
+
+    monkeypatch.setitem(PROPERTIES, "distinct-configurations",
+                        props.Property(real.name, real.description, real.strategy,
+                                       interrupted))
+    code = main(["check", "sr6_dh", "--kin", "13", "--examples", "5", "--sweep", "0",
+                 "--quiet"])
+    out, err = capsys.readouterr()
+    assert code == 130 and "interrupted" in err and "Traceback" not in err
+    assert "ok-reaches-target" in out and "interrupted: the table above is partial" in out
+
+
+def test_skipped_properties_say_why(tmp_path):
+    plugin = tmp_path / "two.py"  # a 6-axis plugin that claims 2 configurations only
+    plugin.write_text(
+        "import er_dvlp as er\nfrom er_dvlp.solvers import opw\n"
+        "def inverse(bTt):\n"
+        "    q, w = opw.solve(er.context.current().robot, bTt[None])\n"
+        "    return [(q[0, k], w[0, k]) for k in (0, 1)]\n"
+        "@er.hookimpl\ndef er_register_kinematics(register):\n"
+        "    register(slot=9, name='two', inverse=inverse, configs=2)\n")
+    report = check_kinematics(ROBOTS / "kr125_universal.toml", 9, plugins=[plugin],
+                              entry_points=False, examples=10, sweep=0,
+                              properties=["original-among-ok"])
+    (res,) = report.results
+    assert res.skipped.startswith("no example applies: it needs a slot that claims")
+    assert "most properties were skipped" in format_report(report)
