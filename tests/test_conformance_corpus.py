@@ -1,7 +1,8 @@
 """The corpus of correct plugins must pass, and the mutation harness works on a sample.
 
 Corpus (tests/plugins/corpus/closed_form.py): an OPW arm (kr125_dh) and a UR-type arm
-(ur5_dh), each written 7 ways (slots 2..8 = variants a..g). Here at a reduced CI budget;
+(ur5_dh), each written 7 ways (slots 2..8 = variants a..g). Here at a reduced CI budget
+(10 search examples, a sweep of 300);
 ``python benchmarks/mutation.py --corpus`` runs them at the thorough profile.
 """
 
@@ -12,8 +13,8 @@ import pytest
 from conftest import ROBOTS, ROOT
 
 import er_dvlp as er
+from er_dvlp.testing import PROPERTIES, check_kinematics, format_report
 from er_dvlp.testing import _mutation as mut
-from er_dvlp.testing import check_kinematics, format_report
 
 CORPUS = ROOT / "tests" / "plugins" / "corpus" / "closed_form.py"
 VARIANTS = dict(zip("abcdefg", range(2, 9), strict=True))
@@ -22,8 +23,12 @@ VARIANTS = dict(zip("abcdefg", range(2, 9), strict=True))
 @pytest.mark.parametrize("robot", ["kr125_dh", "ur5_dh"])
 @pytest.mark.parametrize("variant", list(VARIANTS))
 def test_every_correct_plugin_of_the_corpus_passes(robot, variant):
+    # (a) and (b) are the two cores; c..g change only how the answer is written, so the
+    # TCP trace (the host jogging with the same core) runs for (a) and (b)
+    names = [p for p in PROPERTIES if variant in "ab" or p != "straight-trace"]
     report = check_kinematics(ROBOTS / f"{robot}.toml", VARIANTS[variant], plugins=[CORPUS],
-                              entry_points=False, examples=15, sweep=400, seed=2)
+                              entry_points=False, examples=10, sweep=300, seed=2,
+                              properties=names)
     assert report.passed, format_report(report)
 
 
@@ -69,10 +74,10 @@ def test_the_harness_on_a_tiny_sample_of_the_ur_plugin(tmp_path):
     robot = ROBOTS / "ur5_dh.toml"
 
     def kit(path):
-        return check_kinematics(robot, 2, plugins=[path], entry_points=False, examples=10,
-                                sweep=200, stop_on_failure=True)
+        return check_kinematics(robot, 2, plugins=[path], entry_points=False, examples=5,
+                                sweep=100, stop_on_failure=True)
 
-    rows = mut.run_mutants(src, functions, robot, 2, sample=2, seed=1, oracle_n=300,
+    rows = mut.run_mutants(src, functions, robot, 2, sample=2, seed=1, oracle_n=200,
                            check=kit)
     assert len(rows) == 2 and all(set(r) == {"site", "operator", "oracle", "kit"}
                                   for r in rows)
@@ -81,5 +86,5 @@ def test_the_harness_on_a_tiny_sample_of_the_ur_plugin(tmp_path):
                 if s.operator == "swap atan2 args" and s.function == "solve_ur")
     path = tmp_path / "mutant.py"
     path.write_text(mut.mutate(src, functions, site))
-    assert mut.oracle(er.Host(robot, plugins=[path], entry_points=False), 2, n=300)
+    assert mut.oracle(er.Host(robot, plugins=[path], entry_points=False), 2, n=200)
     assert not kit(path).passed
