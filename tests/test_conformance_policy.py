@@ -54,9 +54,9 @@ def test_a_textbook_acos_wrist_passes_inside_the_singular_band_and_fails_strict(
 
 
 def test_a_miss_beyond_the_band_names_the_singularity_and_the_fix(tmp_path):
-    # a wrist that ignores q5's sign near 0 misses by mm: the band does not excuse it
+    # a wrist a micro-radian off near q5 = 0: beyond the band, not a gross bug either
     plugin = corpus_variant(tmp_path, "th6 = math.atan2(M[1, 0], M[0, 0])",
-                            "th6 = math.atan2(M[1, 0], M[0, 0]) + 1e-3 * (abs(s5) < 1e-3)")
+                            "th6 = math.atan2(M[1, 0], M[0, 0]) + 1e-6 * (abs(s5) < 1e-3)")
     h = er.Host(ROBOTS / "kr125_dh.toml", plugins=[plugin], entry_points=False)
     q = np.radians([10.0, 20.0, -30.0, 40.0, 0.0, 60.0])
     q[4] = 3e-7  # rad: above the plugin's Singular flag, inside the singular band

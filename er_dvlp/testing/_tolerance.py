@@ -113,18 +113,19 @@ def near_limit(robot: Any, q: Array) -> bool:
     return bool(limit_axes(robot, q))
 
 
-def ok_allowance(host: Any, tol: Tolerance, *qs: Array | None) -> tuple[float, float, str]:
-    """The miss ``(mm, rad, band)`` an OK configuration may have when it (or the joints
+def ok_allowance(host: Any, tol: Tolerance, *qs: Array | None
+                 ) -> tuple[float, float, Array | None]:
+    """The miss ``(mm, rad, at)`` an OK configuration may have when it (or the joints
     that made the target) lies at ``qs``: the tolerance, or, near a singularity,
-    sqrt(eps) times the arm's size (``band`` names it, "" when none applies)."""
+    sqrt(eps) times the arm's size (``at``: the singular joints, None when no band
+    applies)."""
     if tol.strict:
-        return tol.mm, tol.rad, ""
+        return tol.mm, tol.rad, None
     for q in qs:
         if q is not None and np.all(np.isfinite(q)) and \
                 float(singularity(host, q)) < SINGULAR_BAND:
-            return (max(tol.mm, SQRT_EPS * size(host)), max(tol.rad, 10 * SQRT_EPS),
-                    "singular")
-    return tol.mm, tol.rad, ""
+            return (max(tol.mm, SQRT_EPS * size(host)), max(tol.rad, 10 * SQRT_EPS), q)
+    return tol.mm, tol.rad, None
 
 
 def singular_hint(host: Any, q: Array | None) -> str:

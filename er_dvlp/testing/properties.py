@@ -169,13 +169,17 @@ def _ok_means_reached(host: Host, number: int, T: Array, q: Array | None, name: 
         dp, da = _pose_error(host, res.q[k], T)
         if dp <= tol.mm and (_position_only(host) or da <= tol.rad):
             continue
-        mm, rad, band = tp.ok_allowance(host, tol, res.q[k], q)
+        mm, rad, at = tp.ok_allowance(host, tol, res.q[k], q)
+        band = at is not None
         if dp <= mm and (_position_only(host) or da <= rad):
             continue  # inside the singular band: a precision miss
-        hint = tp.singular_hint(host, res.q[k]) if band else ""
-        if tol.strict and not band and tp.ok_allowance(
-                host, Tolerance(mm=tol.mm, rad=tol.rad), res.q[k], q)[2]:
-            hint = "(inside the singular band: it passes without --strict)"
+        if band and (dp > 1e3 * mm or (not _position_only(host) and da > 1e3 * rad)):
+            mm, rad, band = tol.mm, tol.rad, False  # no precision miss: a plain bug
+        hint = tp.singular_hint(host, at) if band else ""
+        if tol.strict and not band:
+            m2, r2, at2 = tp.ok_allowance(host, Tolerance(mm=tol.mm, rad=tol.rad), res.q[k], q)
+            if at2 is not None and dp <= m2 and (_position_only(host) or da <= r2):
+                hint = "inside the singular band: it passes without --strict"
         raise PropertyFailed(Counterexample(
             name, T, q, k, f"FK(q_{k}) = target within {mm:g} mm / {rad:g} rad"
             + (" (the singular band's bound)" if band else ""),
