@@ -80,15 +80,19 @@ def format_report(report: CheckReport, command: str | None = None) -> str:
             note = f"  ({res.skipped})" if res.skipped else ""
             if not res.passed and res.found_in:
                 note = f"  (found in the {res.found_in})"
-            lines.append(f"  {res.name:<{w}}  {_state(res):<7} {res.sweep:>6} "
+            from ._sweep import KIND
+
+            swept = res.sweep if KIND.get(res.name) else "-"  # "-": search only
+            lines.append(f"  {res.name:<{w}}  {_state(res):<7} {swept:>6} "
                          f"{res.examples:>6} {res.seconds:8.2f}{note}")
     passed = sum(1 for x in report.results if x.passed and not x.skipped)
     skipped = sum(1 for x in report.results if x.skipped)
     lines += ["", f"{passed} passed, {len(report.failures)} failed"
               + (f", {skipped} skipped" if skipped else "")]
-    lines.append("sweep: targets of the vectorised sweep the property applied to; search: "
-                 "Hypothesis examples it applied to (shrinking included); examples a "
-                 "property does not apply to are drawn again.")
+    lines.append("sweep: targets of the vectorised sweep the property applied to (-: paths "
+                 "and traces, searched only); search: Hypothesis examples it applied to "
+                 "(shrinking included); examples a property does not apply to are drawn "
+                 "again.")
     if skipped and skipped * 2 > len(report.results):
         lines.append(f"most properties were skipped: this robot or slot {report.number} is "
                      "outside their reach (see the reasons above); the check says little "

@@ -5,156 +5,44 @@ A check takes the host, the slot, one generated example and the tolerances, and 
 Examples a property does not apply to are rejected with ``hypothesis.assume``.
 """
 
-from __future__ import annotations
-
 import dataclasses
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from hypothesis import assume as _hypothesis_assume
 from hypothesis import strategies as st
-from numpy.typing import NDArray
 
 from ..errors import ErDvlpError
-from ..frames import rotation_angle, travel_range_alternative
+from ..frames import travel_range_alternative
 from ..host import Host
 from ..warnings import Warn
 from . import _tolerance as tp
 from . import strategies as ers
+from ._base import (
+    ANSWERS,
+    FRAMES,
+    FULL_CONFIGS,
+    REACHED,
+    SWEEPING,
+    Array,
+    Counterexample,
+    NotApplicable,
+    Property,
+    PropertyFailed,
+    _joint_diff,
+    _pose_error,
+    _position_only,
+    _reachable,
+    _singular,
+    _solve,
+    _warns,
+    assume,
+    label,
+)
+from ._paths import _stable_strategy, _trace_strategy, stable_labels, straight_trace
 from ._tolerance import Tolerance
 
-__all__ = ["PROPERTIES", "Counterexample", "NotApplicable", "Property", "PropertyFailed",
-           "Tolerance", "assume"]
-
-Array = NDArray[np.float64]
-REACHED = (int(Warn.OK), int(Warn.SINGULAR), int(Warn.SWE_EXCEED))
-
-
-@dataclass(frozen=True)
-class Counterexample:
-    """One shrunk failing example, in the Python API's units (rad, mm)."""
-
-    property: str
-    target: Array
-    q: Array | None = None
-    config: int | None = None
-    expected: str = ""
-    got: str = ""
-    error: str = ""
-    extra: dict[str, Any] = field(default_factory=dict)
-
-
-class PropertyFailed(AssertionError):  # noqa: N818  (a failed property, not an error)
-    def __init__(self, cx: Counterexample) -> None:
-        self.cx = cx
-        super().__init__(f"{cx.property}: expected {cx.expected}, got {cx.got} ({cx.error})")
-
-
-@dataclass(frozen=True)
-class Property:
-    name: str
-    description: str
-    strategy: Callable[[Host], st.SearchStrategy[Any]]
-    check: Callable[[Host, int, Any, Tolerance], None]
-
-
-FULL_CONFIGS = {6: 8, 4: 2, 3: 4}
-
-
-#: answers and FK frames the sweep computed in one batch, by bytes (see _sweep)
-ANSWERS: dict[bytes, Any] = {}
-FRAMES: dict[bytes, Array] = {}
-
-
-class NotApplicable(Exception):  # noqa: N818  (an example a property does not apply to)
-    """Raised by :func:`assume` outside Hypothesis (the sweep)."""
-
-
-#: True while the sweep runs the checks (no Hypothesis test around them)
-SWEEPING = [False]
-
-
-def assume(condition: Any) -> bool:
-    """``hypothesis.assume`` inside the search, :class:`NotApplicable` in the sweep."""
-    from hypothesis.control import currently_in_test_context
-
-    if SWEEPING[0] or not currently_in_test_context():
-        if not condition:
-            raise NotApplicable
-        return True
-    return bool(_hypothesis_assume(condition))
-
-
-def _solve(host: Host, number: int, T: Array, name: str, q: Array | None = None) -> Any:
-    hit = ANSWERS.get(T.tobytes()) if ANSWERS else None
-    if hit is not None:
-        return hit
-    try:
-        return host.inverse(T, number=number)
-    except ErDvlpError as exc:
-        raise PropertyFailed(Counterexample(name, T, q, None, "an answer", "an error",
-                                            str(exc).splitlines()[0])) from None
-
-
-def _pose_error(host: Host, qk: Array, T: Array) -> tuple[float, float]:
-    Tq = FRAMES.get(qk.tobytes()) if FRAMES else None
-    if Tq is None:
-        Tq = host.forward(qk)
-    return float(np.linalg.norm(Tq[:3, 3] - T[:3, 3])), float(rotation_angle(Tq, T))
-
-
-def _position_only(host: Host) -> bool:
-    return host.robot.dofs < 4
-
-
-def _joint_diff(host: Host, a: Array, b: Array) -> Array:
-    d = np.abs(a - b)
-    return np.where(host.robot.rotary, np.abs(np.angle(np.exp(1j * (a - b)))), d).max(axis=-1)
-
-
-def _size(host: Host) -> float:
-    return tp.size(host)
-
-
-def _scaled_jacobian(host: Host, q: Array) -> Array | None:
-    return tp.scaled_jacobian(host, q)
-
-
-def _singular(host: Host, q: Array, tol: float = 1e-5) -> bool:
-    return bool(tp.singularity(host, q) < tol)
-
-
-def label(host: Host, number: int, k: int | None) -> str:
-    """"configuration k" with the plugin's label for it, when it gives labels."""
-    if k is None:
-        return "no configuration"
-    labels = getattr(host.entry(number), "labels", None)
-    name = labels[k] if labels and k < len(labels) else None
-    return f"configuration {k}" + (f" ({name})" if name else "")
-
-
-def _warns(res: Any) -> str:
-    """'every configuration Unreach' or the list of warnings."""
-    names = [Warn(int(w)).label for w in res.warnings]
-    if len(set(names)) == 1:
-        return f"every configuration {names[0]}"
-    return "warnings " + ", ".join(names)
-
-
-def _singular_measure(host: Host, q: Array) -> float:
-    """Signed determinant of the scaled Jacobian (square robots): it changes sign where
-    a path crosses a singularity."""
-    J = _scaled_jacobian(host, q)
-    if J is None or J.shape[0] != J.shape[1]:
-        return 1.0
-    return float(np.linalg.det(J))
-
-
-def _reachable(host: Host) -> st.SearchStrategy[Any]:
-    return ers.reachable_targets(host.robot, host.forward)
-
+__all__ = ["ANSWERS", "FRAMES", "PROPERTIES", "SWEEPING", "Counterexample", "NotApplicable",
+           "Property", "PropertyFailed", "Tolerance", "assume", "label"]
 
 # --- the checks --------------------------------------------------------------------
 
@@ -264,69 +152,6 @@ def distinct_configurations(host: Host, number: int, ex: Any, tol: Tolerance) ->
                     f"configurations {a} and {b} are the same joint vector",
                     "a sign (sign1, sign23, sign_ori) is not applied",
                     {"q_config": res.q[b]}))
-
-
-def stable_labels(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
-    q, dq = ex
-    path = q + np.linspace(0.0, 1.0, 12)[:, None] * dq
-    r = host.robot
-    assume(bool(np.all(r.within_range(path))))
-    # no singularity on the path, nor between its points (det J keeps its sign)
-    dets = [_singular_measure(host, p) for p in path]
-    assume(all(abs(x) > 1e-3 for x in dets) and len({np.sign(x) for x in dets}) == 1)
-    res = [_solve(host, number, host.forward(p), "stable-labels", p) for p in path]
-    size = _size(host)
-    for k in range(res[0].configs):
-        ws = [x.warnings[k] for x in res]
-        if not all(w in (int(Warn.OK),) for w in ws):
-            continue
-        for i in range(1, len(res)):
-            step = _step(host, res[i].q[k], res[i - 1].q[k], size)
-            if step > tol.step_rad and not _continuous(host, number, k, path[i - 1],
-                                                        res[i - 1].q[k], path[i],
-                                                        res[i].q[k], tol, size):
-                raise PropertyFailed(Counterexample(
-                    "stable-labels", host.forward(path[i]), path[i], k,
-                    f"configuration {k} moves continuously between neighbouring targets",
-                    f"it jumps by {step:.3g} rad, and halving the step {BISECTIONS} times "
-                    "does not make the jump smaller",
-                    "the configuration's label changes along a continuous path",
-                    {"q_before": res[i - 1].q[k], "q_config": res[i].q[k]}))
-
-
-BISECTIONS = 10
-
-
-def _step(host: Host, a: Array, b: Array, size: float) -> float:
-    r = host.robot
-    d = np.where(r.rotary, np.abs(np.angle(np.exp(1j * (a - b)))), np.abs(a - b) / size)
-    return float(d.max())  # a linear joint's step per unit of the robot's size
-
-
-def _continuous(host: Host, number: int, k: int, pa: Array, qa: Array, pb: Array,
-                qb: Array, tol: Tolerance, size: float, depth: int = BISECTIONS) -> bool:
-    """Is configuration k continuous from a to b? Fast motion (next to a singularity)
-    shrinks when the step is halved; a label swap stays a jump at any resolution. A jump
-    that stays where the configuration is at a singularity of its own is no swap: labels
-    such as 'no flip' (sin q5 >= 0) change there by definition."""
-    if _step(host, qa, qb, size) <= tol.step_rad:
-        return True
-    if depth == 0:
-        return _singular(host, qa, 1e-3) or _singular(host, qb, 1e-3)
-    pm = 0.5 * (pa + pb)
-    res = _solve(host, number, host.forward(pm), "stable-labels", pm)
-    if res.warnings[k] != Warn.OK:
-        return True  # the configuration leaves its OK region in between: no verdict
-    qm = res.q[k]
-    return (_continuous(host, number, k, pa, qa, pm, qm, tol, size, depth - 1)
-            and _continuous(host, number, k, pm, qm, pb, qb, tol, size, depth - 1))
-
-
-def _stable_strategy(host: Host) -> st.SearchStrategy[Any]:
-    r = host.robot
-    span = np.where(r.rotary, 0.3, 30.0)
-    step = st.tuples(*[st.floats(-float(s), float(s)) for s in span]).map(np.array)
-    return st.tuples(ers.joint_vectors(r), step)  # biased toward zero and the range ends
 
 
 def unreach_far(host: Host, number: int, T: Array, tol: Tolerance) -> None:
@@ -477,36 +302,6 @@ def _robust_strategy(host: Host) -> st.SearchStrategy[Any]:
     reach = _reachable(host).map(lambda e: e[1])
     return st.one_of(reach, ers.random_frames(), ers.unreachable_targets(host.robot,
                                                                          host.forward))
-
-
-def straight_trace(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
-    q, axis, frame = ex
-    r = host.robot
-    assume(r.kinematics != "plugin" and not _singular(host, q, 1e-2))
-    assume(bool(r.within_range(q)))
-    res = _solve(host, number, host.forward(q), "straight-trace", q)
-    match = (_joint_diff(host, res.q, q) < 1e-6) & (res.warnings == Warn.OK)
-    assume(bool(match.any()))
-    d = np.zeros(3)
-    d[axis] = 20.0  # mm
-    host.move_to(q)
-    try:
-        tr = host.jog_tcp(*d, frame=frame, steps=5, passes=2, number=number)
-    except ErDvlpError as exc:
-        raise PropertyFailed(Counterexample("straight-trace", host.forward(q), q, None,
-                                            "a trace", "an error", str(exc))) from None
-    assume(not tr.failed)
-    if tr.straightness > tol.trace_mm or tr.drift > tol.trace_mm:
-        raise PropertyFailed(Counterexample(
-            "straight-trace", host.forward(q), q, tr.config,
-            f"a straight TCP trace along {frame} {'xyz'[axis]} (within {tol.trace_mm:g} mm)",
-            f"deviation {tr.straightness:.3g} mm, drift {tr.drift:.3g} mm",
-            "the inverse does not follow the line", {"points": tr.points}))
-
-
-def _trace_strategy(host: Host) -> st.SearchStrategy[Any]:
-    return st.tuples(ers.joint_vectors(host.robot, ends_bias=False), st.integers(0, 2),
-                     st.sampled_from(["world", "tool"]))
 
 
 PROPERTIES: dict[str, Property] = {p.name: p for p in [

@@ -1,0 +1,155 @@
+"""Shared pieces of the conformance checks: counterexamples, the answer cache of the
+sweep, ``assume`` that works in the sweep and in the search, and small helpers.
+
+Units: rad and mm; frames 4x4.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from hypothesis import assume as _hypothesis_assume
+from hypothesis import strategies as st
+from numpy.typing import NDArray
+
+from ..errors import ErDvlpError
+from ..frames import rotation_angle
+from ..host import Host
+from ..warnings import Warn
+from . import _tolerance as tp
+from . import strategies as ers
+from ._tolerance import Tolerance
+
+__all__ = ["ANSWERS", "FRAMES", "REACHED", "SWEEPING", "Counterexample", "NotApplicable",
+           "Property", "PropertyFailed", "assume", "label"]
+
+Array = NDArray[np.float64]
+REACHED = (int(Warn.OK), int(Warn.SINGULAR), int(Warn.SWE_EXCEED))
+
+
+@dataclass(frozen=True)
+class Counterexample:
+    """One shrunk failing example, in the Python API's units (rad, mm)."""
+
+    property: str
+    target: Array
+    q: Array | None = None
+    config: int | None = None
+    expected: str = ""
+    got: str = ""
+    error: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+class PropertyFailed(AssertionError):  # noqa: N818  (a failed property, not an error)
+    def __init__(self, cx: Counterexample) -> None:
+        self.cx = cx
+        super().__init__(f"{cx.property}: expected {cx.expected}, got {cx.got} ({cx.error})")
+
+
+@dataclass(frozen=True)
+class Property:
+    name: str
+    description: str
+    strategy: Callable[[Host], st.SearchStrategy[Any]]
+    check: Callable[[Host, int, Any, Tolerance], None]
+
+
+FULL_CONFIGS = {6: 8, 4: 2, 3: 4}
+
+
+#: answers and FK frames the sweep computed in one batch, by bytes (see _sweep)
+ANSWERS: dict[bytes, Any] = {}
+FRAMES: dict[bytes, Array] = {}
+
+
+class NotApplicable(Exception):  # noqa: N818  (an example a property does not apply to)
+    """Raised by :func:`assume` outside Hypothesis (the sweep)."""
+
+
+#: True while the sweep runs the checks (no Hypothesis test around them)
+SWEEPING = [False]
+
+
+def assume(condition: Any) -> bool:
+    """``hypothesis.assume`` inside the search, :class:`NotApplicable` in the sweep."""
+    from hypothesis.control import currently_in_test_context
+
+    if SWEEPING[0] or not currently_in_test_context():
+        if not condition:
+            raise NotApplicable
+        return True
+    return bool(_hypothesis_assume(condition))
+
+
+def _solve(host: Host, number: int, T: Array, name: str, q: Array | None = None) -> Any:
+    hit = ANSWERS.get(T.tobytes()) if ANSWERS else None
+    if hit is not None:
+        return hit
+    try:
+        return host.inverse(T, number=number)
+    except ErDvlpError as exc:
+        raise PropertyFailed(Counterexample(name, T, q, None, "an answer", "an error",
+                                            str(exc).splitlines()[0])) from None
+
+
+def _pose_error(host: Host, qk: Array, T: Array) -> tuple[float, float]:
+    Tq = FRAMES.get(qk.tobytes()) if FRAMES else None
+    if Tq is None:
+        Tq = host.forward(qk)
+    return float(np.linalg.norm(Tq[:3, 3] - T[:3, 3])), float(rotation_angle(Tq, T))
+
+
+def _position_only(host: Host) -> bool:
+    return host.robot.dofs < 4
+
+
+def _joint_diff(host: Host, a: Array, b: Array) -> Array:
+    d = np.abs(a - b)
+    return np.where(host.robot.rotary, np.abs(np.angle(np.exp(1j * (a - b)))), d).max(axis=-1)
+
+
+def _size(host: Host) -> float:
+    return tp.size(host)
+
+
+def _scaled_jacobian(host: Host, q: Array) -> Array | None:
+    return tp.scaled_jacobian(host, q)
+
+
+def _singular(host: Host, q: Array, tol: float = 1e-5) -> bool:
+    return bool(tp.singularity(host, q) < tol)
+
+
+def label(host: Host, number: int, k: int | None) -> str:
+    """"configuration k" with the plugin's label for it, when it gives labels."""
+    if k is None:
+        return "no configuration"
+    labels = getattr(host.entry(number), "labels", None)
+    name = labels[k] if labels and k < len(labels) else None
+    return f"configuration {k}" + (f" ({name})" if name else "")
+
+
+def _warns(res: Any) -> str:
+    """'every configuration Unreach' or the list of warnings."""
+    names = [Warn(int(w)).label for w in res.warnings]
+    if len(set(names)) == 1:
+        return f"every configuration {names[0]}"
+    return "warnings " + ", ".join(names)
+
+
+def _singular_measure(host: Host, q: Array) -> float:
+    """Signed determinant of the scaled Jacobian (square robots): it changes sign where
+    a path crosses a singularity."""
+    J = _scaled_jacobian(host, q)
+    if J is None or J.shape[0] != J.shape[1]:
+        return 1.0
+    return float(np.linalg.det(J))
+
+
+def _reachable(host: Host) -> st.SearchStrategy[Any]:
+    return ers.reachable_targets(host.robot, host.forward)
+

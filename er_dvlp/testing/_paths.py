@@ -1,0 +1,122 @@
+"""The path properties: labels that stay put along a continuous path, straight TCP
+traces. Units: rad and mm."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from hypothesis import strategies as st
+
+from ..errors import ErDvlpError
+from ..host import Host
+from ..warnings import Warn
+from . import strategies as ers
+from ._base import (
+    Array,
+    Counterexample,
+    PropertyFailed,
+    _joint_diff,
+    _singular,
+    _singular_measure,
+    _size,
+    _solve,
+    assume,
+)
+from ._tolerance import Tolerance
+
+__all__ = ["stable_labels", "straight_trace"]
+
+
+def stable_labels(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
+    q, dq = ex
+    path = q + np.linspace(0.0, 1.0, 12)[:, None] * dq
+    r = host.robot
+    assume(bool(np.all(r.within_range(path))))
+    # no singularity on the path, nor between its points (det J keeps its sign)
+    dets = [_singular_measure(host, p) for p in path]
+    assume(all(abs(x) > 1e-3 for x in dets) and len({np.sign(x) for x in dets}) == 1)
+    res = [_solve(host, number, host.forward(p), "stable-labels", p) for p in path]
+    size = _size(host)
+    for k in range(res[0].configs):
+        ws = [x.warnings[k] for x in res]
+        if not all(w in (int(Warn.OK),) for w in ws):
+            continue
+        for i in range(1, len(res)):
+            step = _step(host, res[i].q[k], res[i - 1].q[k], size)
+            if step > tol.step_rad and not _continuous(host, number, k, path[i - 1],
+                                                        res[i - 1].q[k], path[i],
+                                                        res[i].q[k], tol, size):
+                raise PropertyFailed(Counterexample(
+                    "stable-labels", host.forward(path[i]), path[i], k,
+                    f"configuration {k} moves continuously between neighbouring targets",
+                    f"it jumps by {step:.3g} rad, and halving the step {BISECTIONS} times "
+                    "does not make the jump smaller",
+                    "the configuration's label changes along a continuous path",
+                    {"q_before": res[i - 1].q[k], "q_config": res[i].q[k]}))
+
+
+BISECTIONS = 10
+
+
+def _step(host: Host, a: Array, b: Array, size: float) -> float:
+    r = host.robot
+    d = np.where(r.rotary, np.abs(np.angle(np.exp(1j * (a - b)))), np.abs(a - b) / size)
+    return float(d.max())  # a linear joint's step per unit of the robot's size
+
+
+def _continuous(host: Host, number: int, k: int, pa: Array, qa: Array, pb: Array,
+                qb: Array, tol: Tolerance, size: float, depth: int = BISECTIONS) -> bool:
+    """Is configuration k continuous from a to b? Fast motion (next to a singularity)
+    shrinks when the step is halved; a label swap stays a jump at any resolution. A jump
+    that stays where the configuration is at a singularity of its own is no swap: labels
+    such as 'no flip' (sin q5 >= 0) change there by definition."""
+    if _step(host, qa, qb, size) <= tol.step_rad:
+        return True
+    if depth == 0:
+        return _singular(host, qa, 1e-3) or _singular(host, qb, 1e-3)
+    pm = 0.5 * (pa + pb)
+    res = _solve(host, number, host.forward(pm), "stable-labels", pm)
+    if res.warnings[k] != Warn.OK:
+        return True  # the configuration leaves its OK region in between: no verdict
+    qm = res.q[k]
+    return (_continuous(host, number, k, pa, qa, pm, qm, tol, size, depth - 1)
+            and _continuous(host, number, k, pm, qm, pb, qb, tol, size, depth - 1))
+
+
+def _stable_strategy(host: Host) -> st.SearchStrategy[Any]:
+    r = host.robot
+    span = np.where(r.rotary, 0.3, 30.0)
+    step = st.tuples(*[st.floats(-float(s), float(s)) for s in span]).map(np.array)
+    return st.tuples(ers.joint_vectors(r), step)  # biased toward zero and the range ends
+
+
+def straight_trace(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
+    q, axis, frame = ex
+    r = host.robot
+    assume(r.kinematics != "plugin" and not _singular(host, q, 1e-2))
+    assume(bool(r.within_range(q)))
+    res = _solve(host, number, host.forward(q), "straight-trace", q)
+    match = (_joint_diff(host, res.q, q) < 1e-6) & (res.warnings == Warn.OK)
+    assume(bool(match.any()))
+    d = np.zeros(3)
+    d[axis] = 20.0  # mm
+    host.move_to(q)
+    try:
+        tr = host.jog_tcp(*d, frame=frame, steps=5, passes=2, number=number)
+    except ErDvlpError as exc:
+        raise PropertyFailed(Counterexample("straight-trace", host.forward(q), q, None,
+                                            "a trace", "an error", str(exc))) from None
+    assume(not tr.failed)
+    if tr.straightness > tol.trace_mm or tr.drift > tol.trace_mm:
+        raise PropertyFailed(Counterexample(
+            "straight-trace", host.forward(q), q, tr.config,
+            f"a straight TCP trace along {frame} {'xyz'[axis]} (within {tol.trace_mm:g} mm)",
+            f"deviation {tr.straightness:.3g} mm, drift {tr.drift:.3g} mm",
+            "the inverse does not follow the line", {"points": tr.points}))
+
+
+def _trace_strategy(host: Host) -> st.SearchStrategy[Any]:
+    return st.tuples(ers.joint_vectors(host.robot, ends_bias=False), st.integers(0, 2),
+                     st.sampled_from(["world", "tool"]))
+
