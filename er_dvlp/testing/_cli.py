@@ -11,8 +11,9 @@ import math
 import sys
 from typing import Any
 
-from .._format import UsageError, emit_json, resolve_robot
+from .._format import Progress, UsageError, emit_json, resolve_robot
 from ..frames import DEG, RAD
+from ..robot import load_robot
 
 __all__ = ["add_commands", "cmd_check"]
 
@@ -43,6 +44,8 @@ def add_commands(sub: Any) -> None:
                    help="plugin file or folder (repeatable)")
     s.add_argument("--no-entry-points", action="store_true",
                    help="do not load plugins of installed distributions")
+    s.add_argument("--trust-robot-plugins", action="store_true",
+                   help="load a robot file's plugins even from outside its folder")
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_check)
 
@@ -52,6 +55,8 @@ def _flags(args: argparse.Namespace) -> list[str]:
     out = [f"--plugins {p}" for p in args.plugins or ()]
     if args.no_entry_points:
         out.append("--no-entry-points")
+    if args.trust_robot_plugins:
+        out.append("--trust-robot-plugins")
     if args.tol_mm != 1e-6:
         out.append(f"--tol-mm {args.tol_mm!r}")
     if args.tol_deg != DEFAULT_TOL_DEG:
@@ -76,43 +81,28 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     _validate(args)
     names = args.property or list(PROPERTIES)
-    done: dict[str, int] = {}
-    tty = sys.stderr.isatty()
-
-    def progress(name: str, i: int, n: int) -> None:
-        if args.quiet or done.get(name) == i:
-            return
-        first = name not in done
-        done[name] = i
-        base = name.split(" ")[0]
-        k = names.index(base) if base in names else 0
-        if tty:
-            frac = i / n if n else 1.0
-            bar = "#" * int(30 * frac)
-            sys.stderr.write(f"\r[{bar:<30}] {name:<32} {i:>5}/{n} ({k + 1}/{len(names)})")
-        elif first:  # a log, not a redrawn bar
-            sys.stderr.write(f"checking {name} ({k + 1}/{len(names)}, {n} examples)\n")
-        sys.stderr.flush()
-
+    progress = Progress("checking", "examples", ["sweep", *names], quiet=args.quiet,
+                        delay=0.0)
     tol = Tolerance(mm=args.tol_mm, rad=args.tol_deg * RAD, strict=args.strict)
     robot = resolve_robot(args.file)
     flags = _flags(args)
+    # the robot file's plugins may lie outside its folder when the user trusts it
+    target = load_robot(robot, allow_outside_plugins=True) if args.trust_robot_plugins \
+        else robot
     try:
-        report = check_kinematics(robot, args.kin, plugins=args.plugins or (),
+        report = check_kinematics(target, args.kin, plugins=args.plugins or (),
                                   examples=args.examples, seed=args.seed, properties=names,
                                   entry_points=False if args.no_entry_points else None,
                                   progress=progress, tol=tol, sweep=args.sweep, flags=flags)
     except KeyboardInterrupt:
-        if not args.quiet and tty:
-            sys.stderr.write("\n")
+        progress.close()
         print("interrupted", file=sys.stderr)
         return 130
-    if not args.quiet and tty:
-        sys.stderr.write("\n")
+    progress.close()
     only = " ".join(f"--property {n}" for n in args.property or ())
-    command = (f"er-dvlp check {robot} --kin {report.number} " + " ".join(flags) + " " + only
-               + f" --examples {args.examples} --sweep {args.sweep} --seed {args.seed}"
-               ).replace("  ", " ")
+    command = " ".join([f"er-dvlp check {robot} --kin {report.number}", *flags,
+                        f"--examples {args.examples} --sweep {args.sweep} --seed {args.seed}",
+                        only]).strip()
     if args.json:
         emit_json(report_json(report, command))
     else:

@@ -129,9 +129,13 @@ def sweep(host: Any, number: int, names: Sequence[str], tol: Tolerance, random: 
     parts += [np.stack(ex[k]) for k in ("any", "far") if k in needed]
     T = np.concatenate(parts)
     out.targets = len(T)
+    if progress is not None:
+        progress("sweep", 0, len(T))
     with _batch_answers(host, number, T):
         for q, Tq in ex["q"]:  # never-unreach-singular finds the frame of its joints
             props.FRAMES[q.tobytes()] = Tq
+        total = sum(len(ex[KIND[n]]) for n in names if KIND.get(n))
+        done = 0
         for name in names:
             kind = KIND.get(name)
             if kind is None:
@@ -139,9 +143,10 @@ def sweep(host: Any, number: int, names: Sequence[str], tol: Tolerance, random: 
             prop = props.PROPERTIES[name]
             items = ex[kind]
             n = 0
-            for i, e in enumerate(items):
-                if progress is not None and i % 500 == 0:
-                    progress(f"{name} (sweep)", i, len(items))
+            for e in items:
+                done += 1
+                if progress is not None and done % 500 == 0:
+                    progress("sweep", done, total)
                 try:
                     prop.check(host, number, e, tol)
                 except NotApplicable:

@@ -1,0 +1,296 @@
+"""Kernel of solvers 17 and 15: all 8 configurations of N targets of an OPW arm.
+
+One compiled function, :func:`solve`, serves one target (a batch of one) and batches; it
+writes each answer straight into the result arrays (no temporaries: the memory of a call
+is its result). The geometry comes in as one float array built by
+``er_dvlp.solvers.opw`` (the layout is the ``P_*`` offsets below); the solution and its
+rules are documented there and in docs/solvers.md.
+
+Batches of at least :data:`PARALLEL_MIN` targets run on numba's threads (``prange``;
+``NUMBA_NUM_THREADS`` sets how many), smaller ones on the calling thread.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numba import float64, int64, prange, types
+
+from ._scalar import GIMBAL_EPS, range1, sssa_cs, wrap1
+
+__all__ = ["NP", "PARALLEL_MIN", "solve"]
+
+# --- layout of the parameter array P -------------------------------------------------
+P_AINV = 0      # A^-1, 3 x 4, row-major: base -> frame A of axis 1
+P_CTIP = 12     # wrist centre in the TIP frame (3)
+P_K = 15        # (C M_tip)^T, 3 x 3 row-major: B = R_t K
+P_C = 24        # wrist change of basis C, 3 x 3 row-major
+P_P2 = 33       # axis 2 in the arm plane (z, e)
+P_L2V = 35      # axis 2 -> axis 3 (2)
+P_L3V = 37      # axis 3 -> wrist centre (2)
+P_L2 = 39
+P_L3 = 40
+P_E0 = 41       # e at zero motion, horizontal (2)
+P_DELTA = 43    # angle(L3v) - angle(L2v)
+P_ALPHA = 44
+P_B = 45
+P_S2 = 46
+P_S3 = 47
+P_S6 = 48
+P_ZYZ = 49      # 1.0: wrist ZYZ, 0.0: ZYX
+P_SING = 50     # shoulder singularity distance [mm]
+P_REACH = 51    # reach tolerance [mm]
+P_R0T = 52      # R0^T, R0 the rotation of the base frame, 3 x 3 row-major
+P_AX = 61       # local axes (0 x, 1 y, 2 z) of the motions of axes 1..3 (3)
+P_POST1T = 64   # Post1^T, Post2^T: the constant rotations after axes 1 and 2, transposed
+P_POST2T = 73
+P_C3 = 82       # C Post3^T
+P_DIR = 91      # joint directions (6)
+P_OFF = 97      # joint offsets (6)
+P_BIAS = 103    # DH theta of each joint (6)
+P_LO = 109      # travel ranges (6 + 6)
+P_HI = 115
+P_CDELTA = 121  # cos and sin of P_DELTA
+P_SDELTA = 122
+NP = 123        # length of P
+
+SINGULAR_TOL = 1e-6
+ELBOW_TOL = 1e-5
+OK, UNREACH, SINGULAR, SWE_EXCEED = 0, 1, 2, 3
+PARALLEL_MIN = 256
+BLOCK = 64
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
+           w: np.ndarray) -> None:
+    """The 8 configurations of targets i0..i1-1 into q, w (scratch allocated once)."""
+    qq = np.empty(6)
+    qf = np.empty(6)
+    for i in range(i0, i1):
+        _one(T, P, i, q, w, qq, qf)
+
+
+# 3 x 3 matrices as 9-tuples, row-major: they stay in registers
+
+
+@numba.njit(cache=True)
+def _mat(P: np.ndarray, at: int) -> tuple[float, ...]:
+    """The 3 x 3 matrix stored row-major in P[at:at + 9]."""
+    return (P[at], P[at + 1], P[at + 2], P[at + 3], P[at + 4], P[at + 5], P[at + 6],
+            P[at + 7], P[at + 8])
+
+
+@numba.njit(cache=True)
+def _mul(a: tuple[float, ...], b: tuple[float, ...]) -> tuple[float, ...]:
+    """The product a b."""
+    return (a[0] * b[0] + a[1] * b[3] + a[2] * b[6], a[0] * b[1] + a[1] * b[4] + a[2] * b[7],
+            a[0] * b[2] + a[1] * b[5] + a[2] * b[8], a[3] * b[0] + a[4] * b[3] + a[5] * b[6],
+            a[3] * b[1] + a[4] * b[4] + a[5] * b[7], a[3] * b[2] + a[4] * b[5] + a[5] * b[8],
+            a[6] * b[0] + a[7] * b[3] + a[8] * b[6], a[6] * b[1] + a[7] * b[4] + a[8] * b[7],
+            a[6] * b[2] + a[7] * b[5] + a[8] * b[8])
+
+
+@numba.njit(cache=True)
+def _turn(M: tuple[float, ...], ax: int, c: float, s: float) -> tuple[float, ...]:
+    """``Rot(ax, angle)^T M`` for the cosine c and sine s of the angle: with u, v the
+    axes after ax (cyclic), row u becomes c M_u + s M_v and row v c M_v - s M_u."""
+    if ax == 0:
+        return (M[0], M[1], M[2],
+                c * M[3] + s * M[6], c * M[4] + s * M[7], c * M[5] + s * M[8],
+                c * M[6] - s * M[3], c * M[7] - s * M[4], c * M[8] - s * M[5])
+    if ax == 1:
+        return (c * M[0] - s * M[6], c * M[1] - s * M[7], c * M[2] - s * M[8],
+                M[3], M[4], M[5],
+                c * M[6] + s * M[0], c * M[7] + s * M[1], c * M[8] + s * M[2])
+    return (c * M[0] + s * M[3], c * M[1] + s * M[4], c * M[2] + s * M[5],
+            c * M[3] - s * M[0], c * M[4] - s * M[1], c * M[5] - s * M[2],
+            M[6], M[7], M[8])
+
+
+@numba.njit(cache=True, error_model="numpy")
+def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq: np.ndarray,
+         qf: np.ndarray) -> None:
+    """The 8 configurations of target i into q[i], w[i].
+
+    The wrist rotation is ``Y = C R3^T R_t K`` with ``R3`` the rotation after axis 3,
+    ``R3 = R0 Rot1(m1) Post1 Rot2(m2) Post2 Rot3(m3) Post3``, evaluated from the right:
+    ``X = R0^T R_t K`` once, ``X1 = Post1^T Rot1^T X`` per shoulder, then
+    ``Y = (C Post3^T) Rot3^T Post2^T Rot2^T X1`` per elbow.
+    """
+    # wrist centre in the base frame, then in frame A
+    c0 = P[P_CTIP]
+    c1 = P[P_CTIP + 1]
+    c2 = P[P_CTIP + 2]
+    wb0 = T[i, 0, 0] * c0 + T[i, 0, 1] * c1 + T[i, 0, 2] * c2 + T[i, 0, 3]
+    wb1 = T[i, 1, 0] * c0 + T[i, 1, 1] * c1 + T[i, 1, 2] * c2 + T[i, 1, 3]
+    wb2 = T[i, 2, 0] * c0 + T[i, 2, 1] * c1 + T[i, 2, 2] * c2 + T[i, 2, 3]
+    a = P_AINV
+    cx0 = P[a] * wb0 + P[a + 1] * wb1 + P[a + 2] * wb2 + P[a + 3]
+    cy0 = P[a + 4] * wb0 + P[a + 5] * wb1 + P[a + 6] * wb2 + P[a + 7]
+    cz0 = P[a + 8] * wb0 + P[a + 9] * wb1 + P[a + 10] * wb2 + P[a + 11]
+    b = P[P_B]
+    reach = P[P_REACH]
+    zyz = P[P_ZYZ] != 0.0
+    s2 = P[P_S2]
+    s3 = P[P_S3]
+    s6 = P[P_S6]
+    l2 = P[P_L2]
+    l3 = P[P_L3]
+    ax1 = int(P[P_AX])
+    ax2 = int(P[P_AX + 1])
+    ax3 = int(P[P_AX + 2])
+    Rt = (T[i, 0, 0], T[i, 0, 1], T[i, 0, 2], T[i, 1, 0], T[i, 1, 1], T[i, 1, 2],
+          T[i, 2, 0], T[i, 2, 1], T[i, 2, 2])
+    X = _mul(_mat(P, P_R0T), _mul(Rt, _mat(P, P_K)))
+    post1t = _mat(P, P_POST1T)
+    post2t = _mat(P, P_POST2T)
+    c3m = _mat(P, P_C3)
+
+    # axis 1: shoulder front (+kappa) / back (-kappa)
+    rr = math.sqrt(cx0 * cx0 + cy0 * cy0)
+    psi = math.atan2(cy0, cx0)
+    if rr > 0.0:
+        ratio = b / rr
+    elif b > 0.0:
+        ratio = math.inf
+    elif b < 0.0:
+        ratio = -math.inf
+    else:
+        ratio = 0.0
+    kappa = math.acos(min(max(ratio, -1.0), 1.0))
+    shoulder_unreach = rr < abs(b) - reach
+    shoulder_singular = math.sqrt(max(rr * rr - b * b, 0.0)) < P[P_SING]
+
+    for s in range(2):
+        side = 1.0 if s == 0 else -1.0
+        m1 = psi - P[P_ALPHA] + side * kappa
+        cs = math.cos(m1)
+        sn = math.sin(m1)
+        cx = cs * cx0 + sn * cy0
+        cy = -sn * cx0 + cs * cy0
+        d0 = cz0 - P[P_P2]
+        d1 = (cx * P[P_E0] + cy * P[P_E0 + 1]) - P[P_P2 + 1]
+        D = math.sqrt(d0 * d0 + d1 * d1)
+        elbow_unreach = D > l2 + l3 + reach or D < abs(l2 - l3) - reach
+        # exterior elbow angle acos_e = pi - gamma, precise when nearly flat
+        gamma, cg, sg = sssa_cs(D, l2, l3)
+        acos_e = math.pi - gamma
+        elbow_singular = abs(sg) < ELBOW_TOL  # |sin(acos_e)|
+        ang_d = math.atan2(d1, d0)
+        X1 = _mul(post1t, _turn(X, ax1, cs, sn))
+        for e in range(2):
+            up = 1.0 if e == 0 else -1.0
+            sigma = side * up
+            phi = sigma * acos_e - P[P_DELTA]
+            # cos, sin of phi: cos(acos_e) = -cg, sin(acos_e) = sg
+            cp = -cg * P[P_CDELTA] + sigma * sg * P[P_SDELTA]
+            sp = sigma * sg * P[P_CDELTA] + cg * P[P_SDELTA]
+            V0 = P[P_L2V] + cp * P[P_L3V] - sp * P[P_L3V + 1]
+            V1 = P[P_L2V + 1] + sp * P[P_L3V] + cp * P[P_L3V + 1]
+            m2 = s2 * (ang_d - math.atan2(V1, V0))
+            m3 = s3 * phi
+            # cos and sin of m2 from the two directions it is the difference of
+            nv = D * math.sqrt(V0 * V0 + V1 * V1)
+            if nv > 0.0:
+                c_2 = (d0 * V0 + d1 * V1) / nv
+                s_2 = s2 * ((d1 * V0 - d0 * V1) / nv)
+            else:
+                c_2 = math.cos(m2)
+                s_2 = math.sin(m2)
+            Y = _mul(c3m, _turn(_mul(post2t, _turn(X1, ax2, c_2, s_2)), ax3, cp, s3 * sp))
+            if zyz:
+                sb = math.sqrt(Y[2] * Y[2] + Y[5] * Y[5])
+                m5 = math.atan2(sb, Y[8])
+                m4 = math.atan2(Y[5], Y[2])
+                m6 = math.atan2(Y[7], -Y[6])
+            else:
+                sb = math.sqrt(Y[0] * Y[0] + Y[3] * Y[3])
+                m5 = math.atan2(-Y[6], sb)
+                m4 = math.atan2(Y[3], Y[0])
+                m6 = math.atan2(Y[7], Y[8])
+            if sb < SINGULAR_TOL:
+                # next to gimbal lock m4 and m6 alone are noisy: keep m6 (0 in lock) and
+                # take m4 from what is left once m5 and m6 are undone (frame_to_vec_idx)
+                if sb < GIMBAL_EPS:
+                    m6 = 0.0
+                cb = math.cos(m5)
+                sbb = math.sin(m5)
+                cc = math.cos(m6)
+                sc = math.sin(m6)
+                if zyz:  # row 0 of Ry(m5) Rz(m6)
+                    r0, r1, r2 = cb * cc, -cb * sc, sbb
+                else:  # row 0 of Ry(m5) Rx(m6)
+                    r0, r1, r2 = cb, sbb * sc, sbb * cc
+                m4 = math.atan2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
+                                Y[0] * r0 + Y[1] * r1 + Y[2] * r2)
+            m6 = s6 * m6
+            # |sin q5| (ZYZ) or |cos q5| (ZYX) below SINGULAR_TOL: sb is that value
+            wrist_singular = sb < SINGULAR_TOL
+            f5 = -m5 if zyz else math.pi - m5
+            qq[0] = qf[0] = _joint(P, 0, m1)
+            qq[1] = qf[1] = _joint(P, 1, m2)
+            qq[2] = qf[2] = _joint(P, 2, m3)
+            qq[3] = _joint(P, 3, m4)
+            qq[4] = _joint(P, 4, m5)
+            qq[5] = _joint(P, 5, m6)
+            qf[3] = _joint(P, 3, m4 + math.pi)
+            qf[4] = _joint(P, 4, f5)
+            qf[5] = _joint(P, 5, m6 + math.pi * s6)
+            unreach = shoulder_unreach or elbow_unreach
+            singular = shoulder_singular or elbow_singular or wrist_singular
+            # wrist bit 0 = no flip: sin(q5) >= 0
+            k_nf = 4 * s + 2 * e
+            k_f = k_nf + 1
+            if math.sin(qq[4]) < 0.0:
+                k_nf, k_f = k_f, k_nf
+            _put(P, qq, q, w, i, k_nf, unreach, singular)
+            _put(P, qf, q, w, i, k_f, unreach, singular)
+
+
+@numba.njit(cache=True, inline="always")
+def _joint(P: np.ndarray, j: int, mj: float) -> float:
+    """Joint value of motion value mj: ``q = direction * (m - bias + offset)``."""
+    return P[P_DIR + j] * ((mj - P[P_BIAS + j]) + P[P_OFF + j])
+
+
+@numba.njit(cache=True, inline="always")
+def _put(P: np.ndarray, src: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int,
+         unreach: bool, singular: bool) -> None:
+    """Configuration k of target i: joints wrapped and in range, and its warning."""
+    inside = True
+    for j in range(6):
+        val, ok = range1(wrap1(src[j]), P[P_LO + j], P[P_HI + j], True)
+        q[i, k, j] = val
+        inside = inside and ok
+    if unreach:
+        w[i, k] = UNREACH
+    elif not inside:
+        w[i, k] = SWE_EXCEED
+    elif singular:
+        w[i, k] = SINGULAR
+    else:
+        w[i, k] = OK
+
+
+# targets in any layout, read-only or not; the parameters read-only
+_SIG = types.Tuple((float64[:, :, ::1], int64[:, ::1]))(
+    types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True))
+
+
+@numba.njit(_SIG, cache=True, parallel=True)
+def solve(T: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 8, 6)`` joint
+    values [rad], ``w (n, 8)`` warning codes."""
+    n = T.shape[0]
+    q = np.empty((n, 8, 6))
+    w = np.empty((n, 8), dtype=np.int64)
+    if n < PARALLEL_MIN:
+        _block(T, P, 0, n, q, w)
+    else:
+        blocks = (n + BLOCK - 1) // BLOCK
+        for k in prange(blocks):
+            _block(T, P, k * BLOCK, min(n, (k + 1) * BLOCK), q, w)
+    return q, w
