@@ -148,9 +148,9 @@ def save_configs(host: Host, bTt: ArrayLike, path: str | Path, number: int | Non
     plt = _mpl()
     res = host.inverse(bTt, number=number)
     # the plugin's own labels (register(..., labels=[...])) where it gives them
-    own = getattr(res, "labels", None) or getattr(host.entry(res.number), "labels", None)
-    labels = list(own) if own and len(own) >= res.configs else \
-        config_labels(res.number, res.configs)
+    own = list(getattr(res, "labels", None) or ())
+    given = len(own) >= res.configs and own != [f"cfg {k}" for k in range(len(own))]
+    labels = own if given else config_labels(res.number, res.configs)
     n = res.configs
     cols = 4 if n > 4 else n
     rows = int(np.ceil(n / cols))

@@ -130,6 +130,8 @@ def label(host: Host, number: int, k: int | None) -> str:
         return "no configuration"
     labels = getattr(host.entry(number), "labels", None)
     name = labels[k] if labels and k < len(labels) else None
+    if name == f"cfg {k}":  # the host's default name says nothing more
+        name = None
     return f"configuration {k}" + (f" ({name})" if name else "")
 
 

@@ -11,7 +11,6 @@ as the values shrunk toward.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -61,9 +60,10 @@ def _batch_answers(host: Any, number: int, T: Array) -> Iterator[None]:
         F[finite] = host.forward(Q[finite])
     props.ANSWERS.clear()
     props.FRAMES.clear()
+    make = type(res)  # one single-target result per target, as host.inverse gives it
     for i in range(len(T)):
-        props.ANSWERS[T[i].tobytes()] = dataclasses.replace(res, q=res.q[i],
-                                                             warnings=res.warnings[i])
+        props.ANSWERS[T[i].tobytes()] = make(res.q[i], res.warnings[i], (), res.number,
+                                             res.sub_id, res.name, _labels(res))
     for q, f, ok in zip(Q, F, finite, strict=True):
         if ok:
             props.FRAMES[q.tobytes()] = f
@@ -75,6 +75,10 @@ def _batch_answers(host: Any, number: int, T: Array) -> Iterator[None]:
         props.ANSWERS.clear()
         props.FRAMES.clear()
         tp.SINGULARITY.clear()
+
+
+def _labels(res: Any) -> tuple[str, ...]:
+    return tuple(getattr(res, "labels", ()) or ())
 
 
 def _examples(host: Any, random: int, special: int, seed: int) -> dict[str, list[Any]]:
