@@ -107,7 +107,7 @@ def test_cli_check_exit_codes_and_table(tmp_path):
     assert "FAILED" in p.stdout and "joints (deg/mm)" in p.stdout
     assert "er-dvlp check" in p.stdout and "--seed 3" in p.stdout
     assert "--no-entry-points" in p.stdout.split("reproduce:")[1].splitlines()[0]
-    assert "checking ok-reaches-target" in p.stderr  # progress on a non-terminal
+    assert "checking sweep" in p.stderr and "checking robust" in p.stderr  # a log
     j = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "sr6_dh", "--kin", "12",
                         "--plugins", str(plugin), "--no-entry-points", "--examples", "30",
                         "--sweep", "300", "--json", "--quiet"], capture_output=True, text=True,
