@@ -51,8 +51,9 @@ def _ok_means_reached(host: Host, number: int, T: Array, q: Array | None, name: 
                       tol: Tolerance, why: str) -> None:
     """Every configuration marked OK reproduces T (positions only for 3-axis robots)."""
     res = _solve(host, number, T, name, q)
-    for k in range(res.configs):
-        if res.warnings[k] != Warn.OK:
+    ok = int(Warn.OK)
+    for k, w in enumerate(res.warnings.tolist()):
+        if w != ok:
             continue
         dp, da = _pose_error(host, res.q[k], T)
         if dp <= tol.mm and (_position_only(host) or da <= tol.rad):
@@ -143,10 +144,15 @@ def distinct_configurations(host: Host, number: int, ex: Any, tol: Tolerance) ->
     q, T = ex
     assume(not _singular(host, q))
     res = _solve(host, number, T, "distinct-configurations", q)
-    idx = [k for k in range(res.configs) if res.warnings[k] in REACHED]
+    idx = [k for k, w in enumerate(res.warnings.tolist()) if w in REACHED]
+    if len(idx) < 2:
+        return
+    Q = res.q[idx]
+    same = _joint_diff(host, Q[:, None, :], Q[None, :, :]) < 1e-9  # every pair at once
     for i, a in enumerate(idx):
-        for b in idx[i + 1:]:
-            if _joint_diff(host, res.q[a], res.q[b]) < 1e-9:
+        for j in range(i + 1, len(idx)):
+            b = idx[j]
+            if same[i, j]:
                 raise PropertyFailed(Counterexample(
                     "distinct-configurations", T, q, b, "every configuration different",
                     f"configurations {a} and {b} are the same joint vector",
@@ -180,7 +186,7 @@ def never_unreach_reachable(host: Host, number: int, ex: Any, tol: Tolerance) ->
 def _reached_somewhere(host: Host, number: int, q: Array, T: Array, name: str,
                        why: str) -> None:
     res = _solve(host, number, T, name, q)
-    if not np.any(np.isin(res.warnings, REACHED)):
+    if not any(w in REACHED for w in res.warnings.tolist()):
         raise PropertyFailed(Counterexample(
             name, T, q, None, "at least one configuration reaching it", _warns(res), why,
             {"miss": 1.0}))
