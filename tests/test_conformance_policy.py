@@ -64,6 +64,7 @@ def test_a_miss_beyond_the_band_names_the_singularity_and_the_fix(tmp_path):
         props.ok_reaches_target(h, 2, (q, h.forward(q)), Tolerance())
     assert "singularity" in exc.value.cx.error and "atan2" in exc.value.cx.error
     assert "WARN_SINGULAR" in exc.value.cx.error
+    assert re.search(r"configuration \d \((front|back), q5 [+-], elbow", exc.value.cx.error)
 
 
 def test_a_joint_one_ulp_beyond_its_limit_is_inside_the_limit_band(tmp_path):
