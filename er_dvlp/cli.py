@@ -30,7 +30,6 @@ from ._format import (
     joints_to_user,
     open_robot,
     pose_to_user,
-    resolve_robot,
 )
 from .errors import ErDvlpError
 from .frames import DEG, RAD
@@ -41,7 +40,8 @@ __all__ = ["main"]
 
 #: Modules that add their own sub-commands: each has ``add_commands(sub)``, which adds
 #: parsers to the ``sub`` action and sets ``func`` (``args -> exit code``) on each.
-COMMAND_MODULES: tuple[str, ...] = ("er_dvlp.reach._cli", "er_dvlp.formats._cli")
+COMMAND_MODULES: tuple[str, ...] = ("er_dvlp.reach._cli", "er_dvlp.formats._cli",
+                                    "er_dvlp.testing._cli")
 
 #: A configuration flagged reached (OK, Singular, SWE Exceed) farther than this from its
 #: target, or a jog step farther than this from its commanded point, is a defect (exit 1).
@@ -306,46 +306,6 @@ def cmd_tutorial(args: argparse.Namespace) -> int:
     return 0 if run.ok else 1
 
 
-def cmd_check(args: argparse.Namespace) -> int:
-    from .testing import PROPERTIES, check_kinematics, format_report
-
-    names = args.property or list(PROPERTIES)
-    progress = Progress("checking", "examples", names, quiet=args.quiet, delay=0.0)
-
-    from .testing import Tolerance
-
-    if args.tol_mm <= 0 or args.tol_deg <= 0:
-        raise UsageError("--tol-mm and --tol-deg must be > 0")
-    tol = Tolerance(mm=args.tol_mm, rad=args.tol_deg * RAD)
-    robot = resolve_robot(args.file)
-    trust = args.trust_robot_plugins  # the robot file's plugins may lie outside its folder
-    report = check_kinematics(load_robot(robot, allow_outside_plugins=True) if trust else robot,
-                              args.kin, plugins=args.plugins or (),
-                              examples=args.examples, seed=args.seed, properties=names,
-                              entry_points=False if args.no_entry_points else None,
-                              progress=progress, tol=tol)
-    progress.close()
-    plug = " ".join(f"--plugins {p}" for p in args.plugins or ())
-    command = (f"er-dvlp check {robot} --kin {report.number}" + (f" {plug}" if plug else "")
-               + (" --trust-robot-plugins" if trust else "")
-               + f" --examples {args.examples} --seed {args.seed}"
-               + ("" if args.tol_mm == 1e-6 else f" --tol-mm {args.tol_mm:g}")
-               + ("" if args.tol_deg == 1e-6 * DEG else f" --tol-deg {args.tol_deg:g}"))
-    if args.json:
-        emit_json({"robot": str(robot), "number": report.number, "passed": report.passed,
-                   "properties": [{"name": r.name, "passed": r.passed, "skipped": r.skipped,
-                                   "examples": r.examples,
-                                   "counterexample": None if r.counterexample is None else {
-                                       "q": None if r.counterexample.q is None
-                                       else r.counterexample.q.tolist(),
-                                       "target": r.counterexample.target.tolist(),
-                                       "config": r.counterexample.config,
-                                       "expected": r.counterexample.expected,
-                                       "got": r.counterexample.got}}
-                                  for r in report.results], "command": command})
-    else:
-        print(format_report(report, command))
-    return 0 if report.passed else 1
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -402,21 +362,6 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=cmd_ik)
 
     _cli_pictures.add_commands(sub)
-
-    s = sub.add_parser("check", help="property-based conformance run of a kinematics")
-    s.add_argument("file", help="robot file, or the name of a shipped robot")
-    s.add_argument("--kin", type=int, help="Inverse Kinematic No. (default: robot file)")
-    s.add_argument("--examples", type=int, default=100, help="examples per property")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--property", action="append", help="run only this property")
-    s.add_argument("--tol-mm", type=float, default=1e-6,
-                   help="position tolerance of 'reaches the target', mm (default 1e-6)")
-    s.add_argument("--tol-deg", type=float, default=1e-6 * DEG,
-                   help="orientation tolerance, deg (default 1e-6 rad)")
-    s.add_argument("--quiet", action="store_true", help="no progress bar")
-    add_plugin_options(s)
-    s.add_argument("--json", action="store_true")
-    s.set_defaults(func=cmd_check)
 
     s = sub.add_parser("tutorial", help="the report's step-by-step solvers: list, run, diff")
     s.add_argument("action", choices=("list", "run", "diff"))

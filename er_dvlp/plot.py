@@ -147,7 +147,10 @@ def save_configs(host: Host, bTt: ArrayLike, path: str | Path, number: int | Non
     warning (unreachable ones drawn as the solver's best effort, greyed)."""
     plt = _mpl()
     res = host.inverse(bTt, number=number)
-    labels = config_labels(res.number, res.configs)
+    # the plugin's own labels (register(..., labels=[...])) where it gives them
+    own = list(getattr(res, "labels", None) or ())
+    given = len(own) >= res.configs and own != [f"cfg {k}" for k in range(len(own))]
+    labels = own if given else config_labels(res.number, res.configs)
     n = res.configs
     cols = 4 if n > 4 else n
     rows = int(np.ceil(n / cols))
