@@ -76,10 +76,10 @@ def bench_fk() -> None:
     Q = samples(r, 100_000)
     t = timed(lambda: r.forward(Q))
     rate = 1e5 / t
-    row("batch of 100k, poses/s", f"{rate / 1e6:.2f} M", ">= 1 M", "yes" if rate >= 1e6 else "no")
+    row("batch of 100k, poses/s", f"{rate / 1e6:.2f} M", ">= 3 M", "yes" if rate >= 3e6 else "no")
     q = Q[0]
     t1 = timed(lambda: r.forward(q), repeat=5, number=2000)
-    row("single call", f"{t1 * 1e6:.1f} us", "<= 10 us", "yes" if t1 <= 10e-6 else "no")
+    row("single call", f"{t1 * 1e6:.1f} us", "<= 3 us", "yes" if t1 <= 3e-6 else "no")
     tv = timed(lambda: r.forward(q[None]), repeat=5, number=2000)
     row("the batch path with N = 1 (for comparison)", f"{tv * 1e6:.1f} us")
 
@@ -250,32 +250,38 @@ def bench_start() -> None:
 
 
 def bench_numerical() -> None:
-    header("14 - numerical on the KR 125/2, 0.01 mm / 0.01 deg, 20 restarts")
+    header("14 - numerical on the KR 125/2, 0.01 mm / 0.01 deg, default restarts (30)")
     r = er.load_robot(ROBOTS / "kr125_dh.toml")
     rng = np.random.default_rng(1)
     n = 2000
     T = r.forward(samples(r, n, 2))
     Q0 = rng.uniform(r.lower, r.upper, (n, 6))
-    opt = nm.NumericalOptions(tol_rot=0.01 * er.RAD, tol_trans=0.01, restarts=20)
+    opt = nm.NumericalOptions(tol_rot=0.01 * er.RAD, tol_trans=0.01)
     t0 = time.perf_counter()
     res = nm.solve(r, T, Q0, opt)
     dt = time.perf_counter() - t0
     frac = res.converged.mean()
     row("random targets from random starts, solved", f"{100 * frac:.2f} %", ">= 99.9 %",
         "yes" if frac >= 0.999 else "no")
-    row("batch of 2000, targets/s", f"{n / dt:.0f}", ">= 20 k", "yes" if n / dt >= 2e4 else "no")
+    row("batch of 2000, targets/s", f"{n / dt:.0f}", ">= 50 k", "yes" if n / dt >= 5e4 else "no")
     ts = []
     for i in range(200):
         t = time.perf_counter()
         nm.solve(r, T[i:i + 1], Q0[i], opt)
         ts.append(time.perf_counter() - t)
     med = statistics.median(ts)
-    row("median single solve", f"{med * 1e6:.0f} us", "<= 150 us", "yes" if med <= 150e-6 else "no")
+    row("median single solve", f"{med * 1e6:.0f} us", "<= 30 us", "yes" if med <= 30e-6 else "no")
 
 
 def bench_check() -> None:
-    header("er-dvlp check: 1000 examples on the final KUKA plugin (DLL #10, slot 11)")
+    header("er-dvlp check on the final KUKA plugin (DLL #10, slot 11)")
     from er_dvlp.testing import check_kinematics
+
+    t = time.perf_counter()
+    check_kinematics(ROBOTS / "kr125_dh.toml", 11)
+    dflt = time.perf_counter() - t
+    row("the default run (sweep of 11k targets + 100 examples per property)", f"{dflt:.1f} s",
+        "<= 10 s", "yes" if dflt <= 10 else "no")
 
     t = time.perf_counter()
     check_kinematics(ROBOTS / "kr125_dh.toml", 11, examples=1000,

@@ -36,6 +36,7 @@ __all__ = [
     "open_robot",
     "pose_to_user",
     "resolve_robot",
+    "robot_files",
 ]
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -55,14 +56,20 @@ def resolve_robot(arg: str) -> Path:
     p = Path(arg)
     if p.exists():
         return p
-    for cand in (SHIPPED_ROBOTS / arg, SHIPPED_ROBOTS / f"{arg}.toml"):
+    for cand in (SHIPPED_ROBOTS / arg, SHIPPED_ROBOTS / f"{arg}.toml",
+                 SHIPPED_ROBOTS / f"{arg}.yaml"):
         if cand.exists():
             return cand
-    near = near_names(p.stem if p.suffix == ".toml" else p.name,
-                      [f.stem for f in SHIPPED_ROBOTS.glob("*.toml")])
+    near = near_names(p.stem if p.suffix in (".toml", ".yaml") else p.name,
+                      [f.stem for f in robot_files(SHIPPED_ROBOTS)])
     hint = f" (shipped robots with a near name: {', '.join(near)})" if near else \
         " (and no shipped robot of that name: er-dvlp robots lists them)"
     raise RobotFileError(p, None, f"no such file{hint}")
+
+
+def robot_files(folder: Path) -> list[Path]:
+    """The robot files of a folder: TOML robot files and ROS-Industrial OPW yaml files."""
+    return sorted([*folder.glob("*.toml"), *folder.glob("*.yaml")])
 
 
 def near_names(word: str, names: Sequence[str], n: int = 5) -> list[str]:

@@ -30,6 +30,7 @@ from ._format import (
     joints_to_user,
     open_robot,
     pose_to_user,
+    robot_files,
 )
 from .errors import ErDvlpError
 from .frames import DEG, RAD
@@ -57,7 +58,7 @@ def cmd_robots(args: argparse.Namespace) -> int:
     if not folder.is_dir():
         raise UsageError(f"--dir {args.dir}: not a folder")
     rows = []
-    for path in sorted(folder.glob("*.toml")):
+    for path in robot_files(folder):
         try:
             r = load_robot(path, allow_outside_plugins=args.trust_robot_plugins)
         except ErDvlpError as exc:  # one bad file is a row of the list, not the end of it

@@ -5,5 +5,6 @@ cd "$(dirname "$0")/.."
 VENV="${ER_DVLP_VENV:-.venv}"
 [ -x "$VENV/bin/python" ] || python3 -m venv "$VENV"
 "$VENV/bin/python" -m pip install -q --disable-pip-version-check -e '.[test]'
+"$VENV/bin/python" -m er_dvlp._kernels   # compile the kernels once (cached afterwards)
 "$VENV/bin/python" -m ruff check .
 "$VENV/bin/python" -m pytest "$@"

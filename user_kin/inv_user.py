@@ -10,6 +10,8 @@ one of infinitely many.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from er_dvlp import (
@@ -65,46 +67,49 @@ def kuka(bTt, l1z, l2z, l3z, l6z, l1x, l2x, l3x, to_model):
     num_configs = inq_num_configs()
     verpolt = inq_verpolt()
     joint_offset = inq_joint_offset()
-    px = bTt[0, 3] - bTt[0, 2] * l6z  # wrist centre
-    py = bTt[1, 3] - bTt[1, 2] * l6z
-    pz = bTt[2, 3] - bTt[2, 2] * l6z
-    dq2 = np.arctan2(l2x, l2z)
-    dq3 = np.arctan2(l3x, l3z)
-    l2 = np.hypot(l2x, l2z)
-    l3 = np.hypot(l3x, l3z)
+    # one target, Python floats: numpy's fixed cost per call would dominate the arithmetic
+    l1z, l2z, l3z, l6z, l1x, l2x, l3x = (float(x) for x in (l1z, l2z, l3z, l6z, l1x, l2x, l3x))
+    t = bTt.tolist()
+    px = t[0][3] - t[0][2] * l6z  # wrist centre
+    py = t[1][3] - t[1][2] * l6z
+    pz = t[2][3] - t[2][2] * l6z
+    dq2 = math.atan2(l2x, l2z)
+    dq3 = math.atan2(l3x, l3z)
+    l2 = math.hypot(l2x, l2z)
+    l3 = math.hypot(l3x, l3z)
     size = abs(l1x) + abs(l1z) + l2 + l3
-    on_axis1 = np.hypot(px, py) < SINGULAR_TOL * size
+    on_axis1 = math.hypot(px, py) < SINGULAR_TOL * size
 
     for soln in range(num_configs):
         sign1 = 1 if soln < 4 else -1
         sign23 = 1 if soln % 4 < 2 else -1
         sign_ori = 1 if soln % 2 == 0 else -1
-        qq = np.zeros(inq_num_dofs())
         warning = WARN_OK
-        qq[0] = np.arctan2(sign1 * py, sign1 * px)
-        px_r = px - l1x * np.cos(qq[0])
-        py_r = py - l1x * np.sin(qq[0])
+        q1 = math.atan2(sign1 * py, sign1 * px)
+        c1, s1 = math.cos(q1), math.sin(q1)
+        px_r = px - l1x * c1
+        py_r = py - l1x * s1
         pz_r = pz - l1z
-        rr = np.sqrt(px_r * px_r + py_r * py_r + pz_r * pz_r)
+        rr = math.sqrt(px_r * px_r + py_r * py_r + pz_r * pz_r)
         if rr < abs(l3 - l2) or rr > abs(l2) + abs(l3):
             warning = WARN_UNREACH
         beta = sssa(rr, l2, l3)
         gamma = sssa(l3, rr, l2)
-        delta = np.arctan2(pz_r, px_r * np.cos(qq[0]) + py_r * np.sin(qq[0]))
-        qq[1] = 90 * RAD - delta - sign1 * sign23 * gamma - dq2
-        qq[2] = sign1 * sign23 * (180 * RAD - beta) + dq2 - dq3
+        delta = math.atan2(pz_r, px_r * c1 + py_r * s1)
+        q2 = 90 * RAD - delta - sign1 * sign23 * gamma - dq2
+        q3 = sign1 * sign23 * (180 * RAD - beta) + dq2 - dq3
 
-        R123 = R_mal_R(R_mal_R(rob_kin_rot(ROT_Z, qq[0]), rob_kin_rot(ROT_Y, qq[1])),
-                       rob_kin_rot(ROT_Y, qq[2]))
-        qq[3:6] = frame_to_vec_idx(mul_invT_T(R123, bTt), ROT_ZYZ)
+        R123 = R_mal_R(R_mal_R(rob_kin_rot(ROT_Z, q1), rob_kin_rot(ROT_Y, q2)),
+                       rob_kin_rot(ROT_Y, q3))
+        q4, q5, q6 = frame_to_vec_idx(mul_invT_T(R123, bTt), ROT_ZYZ).tolist()
         if sign_ori == -1:
-            qq[3] += 180 * RAD
-            qq[4] = -qq[4]
-            qq[5] += 180 * RAD
-        if warning == WARN_OK and (on_axis1 or abs(np.sin(qq[4])) < SINGULAR_TOL
-                                   or abs(np.sin(beta)) < ELBOW_TOL):
+            q4 += 180 * RAD
+            q5 = -q5
+            q6 += 180 * RAD
+        if warning == WARN_OK and (on_axis1 or abs(math.sin(q5)) < SINGULAR_TOL
+                                   or abs(math.sin(beta)) < ELBOW_TOL):
             warning = WARN_SINGULAR
-        q = verpolt * (to_model(qq) + joint_offset)
+        q = verpolt * (to_model(np.array([q1, q2, q3, q4, q5, q6])) + joint_offset)
         _set(soln, q, warning)
 
 

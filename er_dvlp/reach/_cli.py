@@ -143,7 +143,8 @@ def cmd_reach(args: argparse.Namespace) -> int:
     grid = Grid.box(args.box, args.step, force=args.force)
     orientations = parse_orientations(args.orientations)
     out = _check_out(args.o, (".npz", ".zarr"), "a map file")
-    robot = open_robot(args.file)
+    robot = open_robot(args.file,
+                       allow_outside_plugins=getattr(args, "trust_robot_plugins", False))
     client = cluster = None
     if args.scheduler:
         client, cluster = _client(args.scheduler)
