@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -171,6 +172,18 @@ def parse_pose(values: Sequence[float]) -> np.ndarray:
     return xyzabc_to_frame(v)
 
 
+def parse_pose_json(text: str) -> np.ndarray:
+    """``--pose-json``: a 4x4 frame as JSON rows (mm), taken exactly as written."""
+    try:
+        m = np.array(json.loads(text), dtype=np.float64)
+    except (ValueError, TypeError) as exc:
+        raise UsageError(f"--pose-json: not a JSON 4x4 matrix of numbers ({exc})") from None
+    if m.shape != (4, 4) or not np.isfinite(m).all():
+        raise UsageError(f"--pose-json: expected 4 rows of 4 finite numbers, got shape "
+                         f"{m.shape}")
+    return m
+
+
 def round_trip_error(T_reached: np.ndarray, T_target: np.ndarray) -> tuple[float, float]:
     """Position error [mm] and rotation error [deg] between two frames."""
     from .frames import rotation_angle
@@ -184,7 +197,7 @@ def cmd_ik(args: argparse.Namespace) -> int:
 
     robot = robot_of(args, args.file)
     host = make_host(args, robot)
-    target = parse_pose(args.pose)
+    target = parse_pose(args.pose) if args.pose is not None else parse_pose_json(args.pose_json)
     if args.tcp:
         target = target @ invT(robot.tool)
     if args.current:
@@ -206,7 +219,8 @@ def cmd_ik(args: argparse.Namespace) -> int:
             misses.append(k)
     if args.json:
         emit_json({"robot": robot.name, "number": res.number, "sub_id": res.sub_id,
-                   "name": res.name, "pose": list(map(float, args.pose)),
+                   "name": res.name, "pose": pose_to_user(target) if args.pose is None
+                   else list(map(float, args.pose)),
                    "configurations": rows, "misses": misses,
                    "tolerance": {"mm": tol_mm, "rad": None if position_only else tol_rad},
                    "messages": list(res.messages)})
@@ -346,9 +360,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("ik", help="inverse kinematics: pose -> every configuration")
     s.add_argument("file", help="robot file, or the name of a shipped robot")
-    s.add_argument("--pose", type=num, nargs=6, required=True,
-                   metavar=("X", "Y", "Z", "A", "B", "C"),
+    g = s.add_mutually_exclusive_group(required=True)
+    g.add_argument("--pose", type=num, nargs=6, metavar=("X", "Y", "Z", "A", "B", "C"),
                    help="target base -> TIP: mm and deg, R = Rz(A) Ry(B) Rx(C)")
+    g.add_argument("--pose-json", metavar="JSON",
+                   help="the target as a JSON 4x4 matrix (rows, mm), taken exactly: what "
+                        "the reproduce lines of `check` give")
     s.add_argument("--tcp", action="store_true", help="the pose is the TCP, not the TIP")
     s.add_argument("--kin", type=int, help="Inverse Kinematic No. (default: robot file)")
     s.add_argument("--sub-id", type=int, help="Sub_ID (default: robot file)")

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from test_cli_errors import messages
 
+import er_dvlp as er
 from er_dvlp import _format
 from er_dvlp._format import Progress, emit_json, json_safe
 from er_dvlp.cli import main
@@ -198,3 +199,18 @@ def test_ik_holds_the_numerical_solver_to_its_own_tolerance(capsys):
     assert main([*argv, "--tol-mm", f"{err / 2}"]) == 1
     assert "<-- OK but misses the target" in capsys.readouterr().out
     assert main([*argv, "--tol-mm", "0"]) == 2
+
+
+def test_ik_pose_json_takes_the_target_exactly(capsys):
+    """--pose-json solves the very frame written (no round trip through X Y Z A B C)."""
+    robot = er.load_robot("tutorial/robots/kr125_dh.toml")
+    T = robot.forward(np.array([0.3, -0.5, 0.7, 0.2, 0.9, -0.4]))
+    assert main(["ik", "kr125_dh", "--pose-json", json.dumps(T.tolist()), "--kin", "17",
+                 "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    want = er.Host(robot).inverse(T, number=17)
+    for k, row in enumerate(got["configurations"]):
+        q = np.array(row["q"]) * np.where(robot.rotary, er.RAD, 1.0)
+        np.testing.assert_allclose(q, want.q[k], rtol=0, atol=1e-12)
+    assert main(["ik", "kr125_dh", "--pose-json", "[[1, 0], [0, 1]]"]) == 2
+    assert "--pose-json" in capsys.readouterr().err

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import subprocess
 import sys
 
@@ -106,7 +107,22 @@ def test_cli_check_exit_codes_and_table(tmp_path):
     assert p.returncode == 1
     assert "FAILED" in p.stdout and "joints (deg/mm)" in p.stdout
     assert "er-dvlp check" in p.stdout and "--seed 3" in p.stdout
-    assert "--no-entry-points" in p.stdout.split("reproduce:")[1].splitlines()[0]
+    line = p.stdout.split("reproduce:")[1].splitlines()[0]
+    assert "--no-entry-points" in line
+    # the reproduce line, run as printed, solves exactly the counterexample's target
+    argv = shlex.split(line.strip())
+    assert argv[:2] == ["er-dvlp", "ik"] and "--pose-json" in argv
+    exact = np.array(json.loads(argv[argv.index("--pose-json") + 1]))
+    ik = subprocess.run([sys.executable, "-m", "er_dvlp", *argv[1:], "--json"],
+                        capture_output=True, text=True, cwd=ROOT)
+    assert ik.returncode in (0, 1), ik.stderr
+    assert json.loads(ik.stdout)["configurations"]
+    same = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "sr6_dh", "--kin", "12",
+                           "--plugins", str(plugin), "--no-entry-points", "--examples", "30",
+                           "--sweep", "300", "--seed", "3", "--json", "--quiet"],
+                          capture_output=True, text=True, cwd=ROOT)
+    first = next(r for r in json.loads(same.stdout)["properties"] if r["counterexample"])
+    assert np.array_equal(exact, np.array(first["counterexample"]["target"]))  # bit for bit
     assert "checking sweep" in p.stderr and "checking robust" in p.stderr  # a log
     j = subprocess.run([sys.executable, "-m", "er_dvlp", "check", "sr6_dh", "--kin", "12",
                         "--plugins", str(plugin), "--no-entry-points", "--examples", "30",

@@ -5,9 +5,12 @@ Units on screen: mm and degrees; reproduce lines carry full-precision (repr) flo
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from ..robot import Robot
 from .properties import Counterexample
@@ -135,7 +138,10 @@ def _cx_lines(report: CheckReport, cx: Counterexample) -> list[str]:
     robot = str(report.robot_path) if report.robot_path else "ROBOT.toml"
     flags = " ".join(f for f in report.flags if not f.startswith("--tol")
                      and f != "--strict")
-    out.append("  reproduce:           er-dvlp ik " + robot + " --pose "
+    exact = json.dumps(np.asarray(cx.target, dtype=float).tolist()).replace(" ", "")
+    out.append("  reproduce:           er-dvlp ik " + robot + f" --pose-json '{exact}'"
+               + f" --kin {report.number}" + (f" {flags}" if flags else ""))
+    out.append("  (rounded pose):      er-dvlp ik " + robot + " --pose "
                + " ".join(_exact(v) for v in pose) + f" --kin {report.number}"
                + (f" {flags}" if flags else ""))
     return out
@@ -144,8 +150,6 @@ def _cx_lines(report: CheckReport, cx: Counterexample) -> list[str]:
 def _exact(v: float) -> str:
     """The shortest decimal that reads back as exactly ``v``, without an exponent (an
     argument such as -1e-13 would read as an option)."""
-    import numpy as np
-
     return str(np.format_float_positional(float(v), unique=True, trim="-"))
 
 
