@@ -18,7 +18,7 @@ import logging
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import NoActiveRobotError
+from .errors import KinematicsError, NoActiveRobotError
 from .frames import _hk, travel_range_alternative
 from .robot import DHParams, Robot
 from .warnings import WARN_CNFG
@@ -71,8 +71,9 @@ class KinContext:
     ``q`` ``(configs, dofs)`` and ``warnings`` ``(configs,)`` are the output buffers a
     plugin fills EASY-ROB style (``inq_q(k)[:] = ...``, ``inq_warnings()[k] = ...``);
     they start as NaN and ``WARN_CNFG`` (not provided): a configuration the plugin does
-    not write stays "not provided" with NaN joints. ``warnings`` is an int64 array (numpy
-    converts what is assigned to it). ``q_solut`` is a read-only view that cannot be made
+    not write stays "not provided" with NaN joints. ``warnings`` is an int64 array;
+    :func:`inq_warnings` hands it out as a :class:`WarningBuffer` that refuses
+    non-integers. ``q_solut`` is a read-only view that cannot be made
     writable.
     """
 
@@ -178,9 +179,28 @@ def inq_q(k: int) -> Array:
     return ctx.q[k]
 
 
+class WarningBuffer(np.ndarray):
+    """What :func:`inq_warnings` returns: a view of the call's int64 warning codes that
+    refuses a value which is not an integer (``0.9``, ``2.5``, ``True``, ``"0"``,
+    ``np.float64(0.0)``) instead of numpy's silent cast (0.9 would become 0, OK)."""
+
+    def __setitem__(self, key: object, value: object) -> None:
+        kind = np.asarray(value).dtype.kind
+        if kind not in "iu":
+            raise KinematicsError(
+                f"inq_warnings()[{key!r}] = {value!r}: a warning is an integer WARN_* code "
+                "(er_dvlp.WARN_OK, WARN_UNREACH, ...), not "
+                f"{type(value).__name__}")
+        super().__setitem__(key, value)  # type: ignore[no-untyped-call]
+
+    def fill(self, value: object) -> None:
+        self[...] = value
+
+
 def inq_warnings() -> NDArray[np.int64]:
-    """Output warning codes ``(configs,)``, writable: ``inq_warnings()[k] = WARN_OK``."""
-    return current().warnings
+    """Output warning codes ``(configs,)``, writable: ``inq_warnings()[k] = WARN_OK``.
+    Writing a value that is not an integer raises :class:`KinematicsError`."""
+    return current().warnings.view(WarningBuffer)
 
 
 def inq_verpolt() -> NDArray[np.int64]:

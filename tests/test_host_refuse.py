@@ -52,6 +52,20 @@ def test_warnings_that_are_not_integers_are_refused(bad, w):
     still_works(h)
 
 
+@pytest.mark.parametrize("w", [0.9, -0.5, "0", True, 2.5, np.float64(0.0)])
+def test_warnings_written_into_the_buffer_must_be_integers(bad, w):
+    """inq_warnings()[k] = 0.9 would be cast to 0 (OK) by numpy: the buffer refuses it."""
+    h, mod = bad
+    mod.MODE.update(m="buffer-warning", w=w)
+    with pytest.raises(er.KinematicsError, match="integer WARN_") as info:
+        h.inverse(np.eye(4), number=6)
+    assert "slot 6" in str(info.value) and "inq_warnings()[0]" in str(info.value)
+    mod.MODE.update(m="buffer-warning", w=er.WARN_SINGULAR)  # an integer code is fine
+    assert h.inverse(np.eye(4), number=6).warning_names() == ["Singular", "OK"]
+    mod.MODE["m"] = "ok"
+    still_works(h)
+
+
 @pytest.mark.parametrize("w", [0, np.int32(2), np.int64(3), np.uint8(1), er.WARN_SINGULAR])
 def test_integer_warnings_of_any_integer_type_are_accepted(bad, w):
     h, mod = bad

@@ -22,6 +22,12 @@ def inverse(bTt):
     m = MODE["m"]
     if m == "warning":
         return [(np.zeros(6), MODE["w"]), (np.zeros(6), er.WARN_OK)]
+    if m == "buffer-warning":  # EASY-ROB style, a warning that is no integer
+        er.inq_q(0)[:] = 0.0
+        er.inq_q(1)[:] = 0.0
+        er.inq_warnings()[0] = MODE["w"]
+        er.inq_warnings()[1] = er.WARN_OK
+        return None
     if m == "dict":
         return {"q": np.zeros(6), "w": 0}
     if m == "endless":
