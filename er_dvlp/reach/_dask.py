@@ -50,6 +50,9 @@ def run_blocks(client: Any, job: Job, blocks: list[tuple[int, int]],
 #: dynamic mmap threshold off, so every large numpy temporary is mapped and faulted in
 #: anew, and a block takes 2-3 times the CPU it takes in a plain process. Unset here.
 NO_TRIM = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+#: A local cluster has one worker process per core, one thread each: numba's own threads
+#: inside each worker would oversubscribe the cores (measured: twice the CPU per block).
+ONE_THREAD = {"distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": "1"}
 
 
 def local_cluster(n_workers: int = 2) -> Any:
@@ -64,6 +67,6 @@ def local_cluster(n_workers: int = 2) -> Any:
                          "'er-dvlp[dask]'") from exc
     if n_workers < 1:
         raise ReachError(f"a local cluster needs >= 1 worker, got {n_workers}")
-    with dask.config.set(NO_TRIM):
+    with dask.config.set({**NO_TRIM, **ONE_THREAD}):
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                             dashboard_address=":0")  # any free port: no clash
