@@ -316,8 +316,8 @@ def mesh_distance(tri_a: ArrayLike, tri_b: ArrayLike) -> float:
 
 def parse_bodies(path: Path | str, raw: object, dofs: int) -> tuple[Body, ...]:
     """The ``[[bodies]]`` tables of a robot file (used by the loader)."""
+    from ._robot_file import _Reader
     from .frames import RAD, xyzabc_to_frame
-    from .robot import _Reader
 
     if not isinstance(raw, list) or not all(isinstance(t, dict) for t in raw):
         raise RobotFileError(path, "bodies", "must be [[bodies]] tables")

@@ -22,7 +22,8 @@ from numpy.typing import ArrayLike, NDArray
 from ..frames import RAD, rob_kin_rot, trans, xyzabc_to_frame
 
 if TYPE_CHECKING:
-    from ..robot import Joint, Robot, _Reader
+    from .._robot_file import _Reader
+    from ..robot import Joint, Robot
 
 __all__ = ["align", "chain_tip", "pre_frame", "read_chain_joint", "with_posts"]
 
