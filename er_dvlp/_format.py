@@ -26,12 +26,14 @@ __all__ = [
     "SHIPPED_ROBOTS",
     "Progress",
     "UsageError",
+    "add_link_options",
     "emit_json",
     "finite_float",
     "fmt_vec",
     "joints_to_internal",
     "joints_to_user",
     "json_safe",
+    "link_options",
     "near_names",
     "open_robot",
     "pose_to_user",
@@ -78,9 +80,24 @@ def near_names(word: str, names: Sequence[str], n: int = 5) -> list[str]:
     return prefix[:n] if prefix else sorted(difflib.get_close_matches(word, names, n, 0.6))
 
 
-def open_robot(arg: str, *, allow_outside_plugins: bool = False) -> Robot:
-    """The robot of a FILE argument (a path or a shipped stem)."""
-    return load_robot(resolve_robot(arg), allow_outside_plugins=allow_outside_plugins)
+def open_robot(arg: str, *, allow_outside_plugins: bool = False, **options: Any) -> Robot:
+    """The robot of a FILE argument (a path or a shipped stem); ``options`` are the URDF
+    loader's (``base_link``, ``tip_link``)."""
+    return load_robot(resolve_robot(arg), allow_outside_plugins=allow_outside_plugins,
+                      **options)
+
+
+def add_link_options(s: Any) -> None:
+    """``--base-link`` / ``--tip-link``: the chain of a URDF robot file argument."""
+    s.add_argument("--base-link", metavar="LINK",
+                   help="URDF files: the chain's first link (default: the root link)")
+    s.add_argument("--tip-link", metavar="LINK",
+                   help="URDF files: the chain's last link (default: the one leaf)")
+
+
+def link_options(args: Any) -> dict[str, str]:
+    """The URDF link options the user gave (none for a TOML or yaml file)."""
+    return {k: v for k in ("base_link", "tip_link") if (v := getattr(args, k, None))}
 
 
 def finite_float(text: str) -> float:

@@ -24,11 +24,13 @@ from ._format import (
     SHIPPED_ROBOTS,
     Progress,
     UsageError,
+    add_link_options,
     emit_json,
     finite_float,
     fmt_vec,
     joints_to_internal,
     joints_to_user,
+    link_options,
     open_robot,
     pose_to_user,
     robot_files,
@@ -88,7 +90,8 @@ def cmd_robots(args: argparse.Namespace) -> int:
 def robot_of(args: argparse.Namespace, arg: str) -> Robot:
     """The robot of a FILE argument, its plugins refused outside its folder unless the
     user passed --trust-robot-plugins."""
-    return open_robot(arg, allow_outside_plugins=getattr(args, "trust_robot_plugins", False))
+    return open_robot(arg, allow_outside_plugins=getattr(args, "trust_robot_plugins", False),
+                      **link_options(args))
 
 
 def cmd_fk(args: argparse.Namespace) -> int:
@@ -130,6 +133,7 @@ def add_plugin_options(s: argparse.ArgumentParser) -> None:
     s.add_argument("--no-entry-points", action="store_true",
                    help="do not load plugins of installed distributions")
     add_trust_option(s)
+    add_link_options(s)
 
 
 def add_trust_option(s: argparse.ArgumentParser) -> None:

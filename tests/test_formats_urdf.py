@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import math
 import warnings
 from pathlib import Path
@@ -273,3 +274,21 @@ def test_arms_shipped_by_pybullet_match_its_own_fk(rel, tip):
             assert np.abs(F[:3, :3] - T[:3, :3]).max() < 1e-6
     finally:
         pybullet.disconnect(cid)
+
+
+def test_every_command_takes_the_urdf_links(capsys):
+    """--base-link / --tip-link choose the chain of a URDF file argument in fk, ik, check
+    (and every command with the plugin options); a TOML file refuses them."""
+    urdf = str(DATA / "ur5e.urdf")
+    assert main(["fk", urdf, "--q", "0", "0", "0", "0", "--tip-link", "wrist_1_link",
+                 "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    short = er.load_robot(urdf, tip_link="wrist_1_link")
+    assert short.dofs == 4
+    np.testing.assert_allclose(got["matrix"], short.forward(np.zeros(4)), atol=1e-9)
+    assert main(["ik", urdf, "--pose", "400", "100", "300", "0", "90", "0", "--kin", "14",
+                 "--tip-link", "wrist_1_link", "--json"]) in (0, 1)
+    assert len(json.loads(capsys.readouterr().out)["configurations"][0]["q"] or [0] * 4) == 4
+    assert main(["fk", "kr125_dh", "--q", "0", "0", "0", "0", "0", "0", "--tip-link",
+                 "x"]) == 2
+    assert "apply only to URDF files" in capsys.readouterr().err

@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .._format import emit_json, open_robot
+from .._format import emit_json, link_options, open_robot
 from ._compute import compute_map
 from ._grid import Grid, ReachError
 from ._orient import parse_orientations
@@ -144,7 +144,8 @@ def cmd_reach(args: argparse.Namespace) -> int:
     orientations = parse_orientations(args.orientations)
     out = _check_out(args.o, (".npz", ".zarr"), "a map file")
     robot = open_robot(args.file,
-                       allow_outside_plugins=getattr(args, "trust_robot_plugins", False))
+                       allow_outside_plugins=getattr(args, "trust_robot_plugins", False),
+                       **link_options(args))
     client = cluster = None
     if args.scheduler:
         client, cluster = _client(args.scheduler)

@@ -11,7 +11,7 @@ import math
 import sys
 from typing import Any
 
-from .._format import Progress, UsageError, emit_json, resolve_robot
+from .._format import Progress, UsageError, add_link_options, emit_json, link_options, resolve_robot
 from ..frames import DEG, RAD
 from ..robot import load_robot
 
@@ -44,6 +44,7 @@ def add_commands(sub: Any) -> None:
                    help="plugin file or folder (repeatable)")
     s.add_argument("--no-entry-points", action="store_true",
                    help="do not load plugins of installed distributions")
+    add_link_options(s)
     s.add_argument("--trust-robot-plugins", action="store_true",
                    help="load a robot file's plugins even from outside its folder")
     s.add_argument("--json", action="store_true")
@@ -57,6 +58,7 @@ def _flags(args: argparse.Namespace) -> list[str]:
         out.append("--no-entry-points")
     if args.trust_robot_plugins:
         out.append("--trust-robot-plugins")
+    out += [f"--{k.replace('_', '-')} {v}" for k, v in link_options(args).items()]
     if args.tol_mm != 1e-6:
         out.append(f"--tol-mm {args.tol_mm!r}")
     if args.tol_deg != DEFAULT_TOL_DEG:
@@ -87,8 +89,9 @@ def cmd_check(args: argparse.Namespace) -> int:
     robot = resolve_robot(args.file)
     flags = _flags(args)
     # the robot file's plugins may lie outside its folder when the user trusts it
-    target = load_robot(robot, allow_outside_plugins=True) if args.trust_robot_plugins \
-        else robot
+    links = link_options(args)
+    target = load_robot(robot, allow_outside_plugins=args.trust_robot_plugins, **links) \
+        if args.trust_robot_plugins or links else robot
     try:
         report = check_kinematics(target, args.kin, plugins=args.plugins or (),
                                   examples=args.examples, seed=args.seed, properties=names,
