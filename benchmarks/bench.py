@@ -23,7 +23,6 @@ from pathlib import Path
 import numpy as np
 
 import er_dvlp as er
-from er_dvlp.solvers import numerical as nm
 from er_dvlp.solvers import opw, scara
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -70,20 +69,6 @@ def samples(robot: er.Robot, n: int, seed: int = 0) -> np.ndarray:
     return np.random.default_rng(seed).uniform(lo, hi, (n, robot.dofs))
 
 
-def bench_fk() -> None:
-    header("Forward kinematics, KR 125/2 (DH)")
-    r = er.load_robot(ROBOTS / "kr125_dh.toml")
-    Q = samples(r, 100_000)
-    t = timed(lambda: r.forward(Q))
-    rate = 1e5 / t
-    row("batch of 100k, poses/s", f"{rate / 1e6:.2f} M", ">= 3 M", "yes" if rate >= 3e6 else "no")
-    q = Q[0]
-    t1 = timed(lambda: r.forward(q), repeat=5, number=2000)
-    row("single call", f"{t1 * 1e6:.1f} us", "<= 3 us", "yes" if t1 <= 3e-6 else "no")
-    tv = timed(lambda: r.forward(q[None]), repeat=5, number=2000)
-    row("the batch path with N = 1 (for comparison)", f"{tv * 1e6:.1f} us")
-
-
 def bench_host() -> None:
     header("Host overhead, trivial plugin (returns the current joints)")
     with tempfile.TemporaryDirectory() as tmp:
@@ -104,8 +89,8 @@ def bench_host() -> None:
         t_call = timed(lambda: h.inverse(T, number=5), number=5000)
     over = t_call - t_plugin
     row("host.inverse, one target", f"{t_call * 1e6:.1f} us")
-    row("overhead beyond the plugin", f"{over * 1e6:.1f} us", "<= 5 us",
-        "yes" if over <= 5e-6 else "no")
+    row("overhead beyond the plugin", f"{over * 1e6:.1f} us", "<= 2 us",
+        "yes" if over <= 2e-6 else "no")
 
 
 def bench_opw() -> None:
@@ -228,6 +213,7 @@ def bench_start() -> None:
           "--kin", "17"]
     sc = [exe, "ik", "sr6_dh", "--pose", "400", "200", "500", "0", "0", "30", "--kin", "19"]
     plug = [exe, "ik", "kr125_dh", "--pose", "1500", "300", "1600", "20", "60", "10"]
+    num = [*plug, "--kin", "14"]
     t = _run([sys.executable, "-c", "import er_dvlp"])
     row("python -c 'import er_dvlp' (no numba)", f"{t:.2f} s")
     t = _run([exe, "robots"])
@@ -236,11 +222,12 @@ def bench_start() -> None:
         env = {**os.environ, "NUMBA_CACHE_DIR": tmp}
         for what, args in (("ik --kin 17 on the KR 125/2 (kernels chain, host, opw)", ik),
                            ("ik --kin 19 on the SR6 (scara; the others cached)", sc),
-                           ("ik on the KR 125/2, its plugin (chain, host, helpers)", plug)):
+                           ("ik on the KR 125/2, its plugin (chain, host, helpers)", plug),
+                           ("ik --kin 14 on the KR 125/2 (chain, host, numerical)", num)):
             cold = _run(args, env)
             row(f"first call after install: {what}", f"{cold:.1f} s", "<= 15 s",
                 "yes" if cold <= 15 else "no")
-            if args is sc:  # drop the cache again for the plugin's own first call
+            if args is sc or args is plug:  # the next one compiles its own kernels anew
                 for f in Path(tmp).rglob("*.nb[ic]"):
                     f.unlink()
         for what, args in (("ik --kin 17", ik), ("ik with the plugin", plug)):
@@ -249,28 +236,18 @@ def bench_start() -> None:
                 "yes" if warm <= 1 else "no")
 
 
+def bench_fk() -> None:
+    """The chain kernel's figures (FK, Jacobian): benchmarks/bench_numerical.py."""
+    import bench_numerical  # this folder is on sys.path when the script runs
+
+    bench_numerical.bench_fk()
+
+
 def bench_numerical() -> None:
-    header("14 - numerical on the KR 125/2, 0.01 mm / 0.01 deg, default restarts (30)")
-    r = er.load_robot(ROBOTS / "kr125_dh.toml")
-    rng = np.random.default_rng(1)
-    n = 2000
-    T = r.forward(samples(r, n, 2))
-    Q0 = rng.uniform(r.lower, r.upper, (n, 6))
-    opt = nm.NumericalOptions(tol_rot=0.01 * er.RAD, tol_trans=0.01)
-    t0 = time.perf_counter()
-    res = nm.solve(r, T, Q0, opt)
-    dt = time.perf_counter() - t0
-    frac = res.converged.mean()
-    row("random targets from random starts, solved", f"{100 * frac:.2f} %", ">= 99.9 %",
-        "yes" if frac >= 0.999 else "no")
-    row("batch of 2000, targets/s", f"{n / dt:.0f}", ">= 50 k", "yes" if n / dt >= 5e4 else "no")
-    ts = []
-    for i in range(200):
-        t = time.perf_counter()
-        nm.solve(r, T[i:i + 1], Q0[i], opt)
-        ts.append(time.perf_counter() - t)
-    med = statistics.median(ts)
-    row("median single solve", f"{med * 1e6:.0f} us", "<= 30 us", "yes" if med <= 30e-6 else "no")
+    """Solver 14's figures (kernel loaded before timing): benchmarks/bench_numerical.py."""
+    import bench_numerical
+
+    bench_numerical.bench_numerical()
 
 
 def bench_check() -> None:
