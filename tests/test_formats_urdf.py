@@ -286,9 +286,11 @@ def test_every_command_takes_the_urdf_links(capsys):
     short = er.load_robot(urdf, tip_link="wrist_1_link")
     assert short.dofs == 4
     np.testing.assert_allclose(got["matrix"], short.forward(np.zeros(4)), atol=1e-9)
-    assert main(["ik", urdf, "--pose", "400", "100", "300", "0", "90", "0", "--kin", "14",
-                 "--tip-link", "wrist_1_link", "--json"]) in (0, 1)
-    assert len(json.loads(capsys.readouterr().out)["configurations"][0]["q"] or [0] * 4) == 4
+    T = short.forward(np.array([0.3, -0.8, 1.1, 0.4]))  # a pose of the 4-axis chain
+    assert main(["ik", urdf, "--pose-json", json.dumps(T.tolist()), "--kin", "14",
+                 "--tip-link", "wrist_1_link", "--json"]) == 0
+    (cfg,) = json.loads(capsys.readouterr().out)["configurations"]
+    assert cfg["warning"] == "OK" and len(cfg["q"]) == 4 and cfg["error_mm"] < 0.1
     assert main(["fk", "kr125_dh", "--q", "0", "0", "0", "0", "0", "0", "--tip-link",
                  "x"]) == 2
     assert "apply only to URDF files" in capsys.readouterr().err
