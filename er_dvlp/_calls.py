@@ -15,6 +15,7 @@ from ._results import InverseResult
 from ._targets import BLOCK, check_block
 from .context import _ACTIVE, KinContext
 from .plugins import KinematicsEntry
+from .solvers._common import run_kernel
 from .warnings import WARN_CNFG
 
 if TYPE_CHECKING:
@@ -39,8 +40,8 @@ class Selection:
     and the reusable KinContexts (a pool: a host used from two threads, or re-entered
     from a plugin, takes a second one)."""
 
-    __slots__ = ("configs", "e", "labels", "note", "pool", "q0", "sub_id", "via_batch",
-                 "w0", "whole")
+    __slots__ = ("configs", "direct", "e", "labels", "note", "pool", "q0", "sub_id",
+                 "via_batch", "w0", "whole")
 
     def __init__(self, e: KinematicsEntry, configs: int, sub_id: int, note: str | None,
                  dofs: int) -> None:
@@ -51,6 +52,9 @@ class Selection:
         self.pool: list[KinContext] = []
         self.q0 = np.full((configs, dofs), np.nan)  # what inq_q(k) holds before the call
         self.w0 = np.full(configs, _CNFG, dtype=np.int64)
+        #: ``(K, P)`` of a built-in with a kernel (``inverse_batch.kernel_of``), resolved
+        #: by the host for its robot: then the host calls the kernel itself.
+        self.direct: tuple[Any, Array] | None = None
 
 
 def context(host: Host, sel: Selection) -> KinContext:
@@ -66,6 +70,17 @@ def context(host: Host, sel: Selection) -> KinContext:
 
 def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
     """One checked target ``T (1, 4, 4)`` through the selection's solver."""
+    if sel.direct is not None:  # a built-in kernel: no context, no plugin to guard
+        K, P = sel.direct
+        q3 = np.empty((1, K.CONFIGS, K.DOFS))
+        w2 = np.empty((1, K.CONFIGS), dtype=np.int64)
+        K.solve(T, P, q3, w2)
+        if sel.whole:
+            q, w = q3[0], w2[0]
+        else:
+            q, w = q3[0, :sel.configs], w2[0, :sel.configs]
+        return InverseResult(q, w, (sel.note,) if sel.note else (), sel.e.slot, sel.sub_id,
+                             sel.e.name, sel.labels)
     e, configs = sel.e, sel.configs
     ctx = sel.pool.pop() if sel.pool else KinContext(
         host.robot, host._q, configs, sel.sub_id, e.slot)
@@ -120,7 +135,13 @@ def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
         ctx = context(host, sel)
         token = _ACTIVE.set(ctx)
         try:
-            if e.inverse_batch is not None:
+            if sel.direct is not None:
+                if sel.whole:
+                    run_kernel(sel.direct[0], blk, sel.direct[1], q[s:s + m], w[s:s + m])
+                else:
+                    qb, wb = run_kernel(sel.direct[0], blk, sel.direct[1])
+                    q[s:s + m], w[s:s + m] = qb[:, :configs], wb[:, :configs]
+            elif e.inverse_batch is not None:
                 if not e.builtin:
                     blk.flags.writeable = False  # a read-only copy of the caller's
                 try:

@@ -22,7 +22,7 @@ from ._calls import Progress, Selection, call_batch, call_one
 from ._results import TRACE_TOL, InverseResult, TraceResult
 from ._targets import _KERNELS, BLOCK, TARGET_TOL, _kernels, as_targets, check_one
 from .context import activate
-from .errors import FrameError, KinematicsError, RangeWarning, RobotFileError
+from .errors import ErDvlpError, FrameError, KinematicsError, RangeWarning, RobotFileError
 from .plugins import KinematicsEntry, Registry, collect, make_plugin_manager
 from .robot import Robot, load_robot
 from .warnings import WARN_CNFG, Warn
@@ -127,6 +127,12 @@ class Host:
                 note = (f"robot file asks for {inv.configs} configurations; slot {e.slot} "
                         f"provides {e.configs}")
         sel = Selection(e, configs, sid, note, self._dofs)
+        kernel_of = getattr(e.inverse_batch, "kernel_of", None) if e.builtin else None
+        if kernel_of is not None:
+            try:
+                sel.direct = kernel_of(self.robot)
+            except ErDvlpError:
+                pass  # the solver refuses this robot: its own call says why
         if (number is None or type(number) is int) and (sub_id is None or type(sub_id) is int):
             self._selections[(number, sub_id)] = sel
         return sel

@@ -20,10 +20,12 @@ from numba import float64, int64, types
 
 __all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "range1", "rank", "sssa_cs", "wrap1"]
 
-#: Signature of a solver kernel: targets (n, 4, 4) in any layout, read-only or not, and
-#: the read-only parameter array -> joint values (n, configs, dofs), warnings (n, configs).
-SOLVER_SIG = types.Tuple((float64[:, :, ::1], int64[:, ::1]))(
-    types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True))
+#: Signature of a solver kernel: targets (n, 4, 4) in any layout, read-only or not, the
+#: read-only parameter array, and the arrays it writes: joint values (n, configs, dofs),
+#: warnings (n, configs), C-contiguous.
+SOLVER_SIG = types.void(
+    types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True),
+    float64[:, :, ::1], int64[:, ::1])
 
 #: The values of er_dvlp.frames (kept here so that kernels never import numpy helpers).
 GIMBAL_EPS = 1e-12

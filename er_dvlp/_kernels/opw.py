@@ -18,9 +18,9 @@ import numba
 import numpy as np
 from numba import prange
 
-from ._scalar import GIMBAL_EPS, SOLVER_SIG, range1, rank, sssa_cs, wrap1
+from ._scalar import GIMBAL_EPS, RANGE_EPS, SOLVER_SIG, range1, rank, sssa_cs, wrap1
 
-__all__ = ["NP", "PARALLEL_MIN", "solve"]
+__all__ = ["CONFIGS", "DOFS", "NP", "PARALLEL_MIN", "solve"]
 
 # --- layout of the parameter array P -------------------------------------------------
 P_AINV = 0      # A^-1, 3 x 4, row-major: base -> frame A of axis 1
@@ -54,11 +54,17 @@ P_LO = 109      # travel ranges (6 + 6)
 P_HI = 115
 P_CDELTA = 121  # cos and sin of P_DELTA
 P_SDELTA = 122
-NP = 123        # length of P
+P_CALPHA = 123  # cos and sin of P_ALPHA
+P_SALPHA = 124
+P_Q5PLAIN = 125  # 1.0: joint 5 has no offset and no DH bias (q5 = direction * m5)
+NP = 126        # length of P
 
 #: The Singular rules of er_dvlp.solvers.opw (the same values: tested).
 SINGULAR_TOL = 1e-6
 ELBOW_TOL = 1e-5
+#: Configurations and joints of one answer.
+CONFIGS = 8
+DOFS = 6
 PARALLEL_MIN = 256
 BLOCK = 64
 
@@ -91,6 +97,12 @@ def _mul(a: tuple[float, ...], b: tuple[float, ...]) -> tuple[float, ...]:
             a[3] * b[1] + a[4] * b[4] + a[5] * b[7], a[3] * b[2] + a[4] * b[5] + a[5] * b[8],
             a[6] * b[0] + a[7] * b[3] + a[8] * b[6], a[6] * b[1] + a[7] * b[4] + a[8] * b[7],
             a[6] * b[2] + a[7] * b[5] + a[8] * b[8])
+
+
+@numba.njit(cache=True, inline="always")
+def _ye(A: tuple[float, ...], B: tuple[float, ...], r: int, c: int) -> float:
+    """Entry (r, c) of the product A B."""
+    return A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c]
 
 
 @numba.njit(cache=True)
@@ -149,26 +161,33 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
     post2t = _mat(P, P_POST2T)
     c3m = _mat(P, P_C3)
 
-    # axis 1: shoulder front (+kappa) / back (-kappa)
+    # axis 1: shoulder front (+kappa) / back (-kappa); cos and sin of psi - alpha and of
+    # kappa from the wrist centre's coordinates (no trigonometry per shoulder)
     rr = math.sqrt(cx0 * cx0 + cy0 * cy0)
     psi = math.atan2(cy0, cx0)
     if rr > 0.0:
         ratio = b / rr
-    elif b > 0.0:
-        ratio = math.inf
-    elif b < 0.0:
-        ratio = -math.inf
+        cpsi = cx0 / rr
+        spsi = cy0 / rr
     else:
-        ratio = 0.0
-    kappa = math.acos(min(max(ratio, -1.0), 1.0))
+        ratio = math.inf if b > 0.0 else (-math.inf if b < 0.0 else 0.0)
+        cpsi = 1.0  # psi = atan2(0, 0) = 0
+        spsi = 0.0
+    ck = min(max(ratio, -1.0), 1.0)
+    kappa = math.acos(ck)
     shoulder_unreach = rr < abs(b) - reach
-    shoulder_singular = math.sqrt(max(rr * rr - b * b, 0.0)) < P[P_SING]
+    off_plane = math.sqrt(max(rr * rr - b * b, 0.0))
+    shoulder_singular = off_plane < P[P_SING]
+    sk = off_plane / rr if rr > abs(b) else math.sqrt(1.0 - ck * ck)  # 0 or 1 (rr = b = 0)
+    cpa = cpsi * P[P_CALPHA] + spsi * P[P_SALPHA]  # cos(psi - alpha)
+    spa = spsi * P[P_CALPHA] - cpsi * P[P_SALPHA]  # sin(psi - alpha)
+    q5_plain = P[P_Q5PLAIN] != 0.0
 
     for s in range(2):
         side = 1.0 if s == 0 else -1.0
         m1 = psi - P[P_ALPHA] + side * kappa
-        cs = math.cos(m1)
-        sn = math.sin(m1)
+        cs = cpa * ck - side * spa * sk
+        sn = spa * ck + side * cpa * sk
         cx = cs * cx0 + sn * cy0
         cy = -sn * cx0 + cs * cy0
         d0 = cz0 - P[P_P2]
@@ -179,7 +198,6 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
         gamma, cg, sg = sssa_cs(D, l2, l3)
         acos_e = math.pi - gamma
         elbow_singular = abs(sg) < ELBOW_TOL  # |sin(acos_e)|
-        ang_d = math.atan2(d1, d0)
         X1 = _mul(post1t, _turn(X, ax1, cs, sn))
         for e in range(2):
             up = 1.0 if e == 0 else -1.0
@@ -190,27 +208,39 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             sp = sigma * sg * P[P_CDELTA] + cg * P[P_SDELTA]
             V0 = P[P_L2V] + cp * P[P_L3V] - sp * P[P_L3V + 1]
             V1 = P[P_L2V + 1] + sp * P[P_L3V] + cp * P[P_L3V + 1]
-            m2 = s2 * (ang_d - math.atan2(V1, V0))
+            # m2 = angle(d) - angle(V): one atan2 of their cross and dot products, which
+            # also give its cosine and sine
+            dot = d0 * V0 + d1 * V1
+            cross = d1 * V0 - d0 * V1
+            m2 = s2 * math.atan2(cross, dot)
             m3 = s3 * phi
-            # cos and sin of m2 from the two directions it is the difference of
             nv = D * math.sqrt(V0 * V0 + V1 * V1)
             if nv > 0.0:
-                c_2 = (d0 * V0 + d1 * V1) / nv
-                s_2 = s2 * ((d1 * V0 - d0 * V1) / nv)
+                c_2 = dot / nv
+                s_2 = s2 * (cross / nv)
             else:
-                c_2 = math.cos(m2)
-                s_2 = math.sin(m2)
-            Y = _mul(c3m, _turn(_mul(post2t, _turn(X1, ax2, c_2, s_2)), ax3, cp, s3 * sp))
+                c_2 = 1.0  # atan2(0, 0) = 0
+                s_2 = 0.0
+            Z = _turn(_mul(post2t, _turn(X1, ax2, c_2, s_2)), ax3, cp, s3 * sp)
+            # Y = c3m Z, only the entries the angles need (all of rows 0, 1 next to lock)
+            y6 = _ye(c3m, Z, 2, 0)
+            y7 = _ye(c3m, Z, 2, 1)
             if zyz:
-                sb = math.sqrt(Y[2] * Y[2] + Y[5] * Y[5])
-                m5 = math.atan2(sb, Y[8])
-                m4 = math.atan2(Y[5], Y[2])
-                m6 = math.atan2(Y[7], -Y[6])
+                y2 = _ye(c3m, Z, 0, 2)
+                y5 = _ye(c3m, Z, 1, 2)
+                y8 = _ye(c3m, Z, 2, 2)
+                sb = math.sqrt(y2 * y2 + y5 * y5)
+                m5 = math.atan2(sb, y8)
+                m4 = math.atan2(y5, y2)
+                m6 = math.atan2(y7, -y6)
             else:
-                sb = math.sqrt(Y[0] * Y[0] + Y[3] * Y[3])
-                m5 = math.atan2(-Y[6], sb)
-                m4 = math.atan2(Y[3], Y[0])
-                m6 = math.atan2(Y[7], Y[8])
+                y0 = _ye(c3m, Z, 0, 0)
+                y3 = _ye(c3m, Z, 1, 0)
+                y8 = _ye(c3m, Z, 2, 2)
+                sb = math.sqrt(y0 * y0 + y3 * y3)
+                m5 = math.atan2(-y6, sb)
+                m4 = math.atan2(y3, y0)
+                m6 = math.atan2(y7, y8)
             if sb < SINGULAR_TOL:
                 # next to gimbal lock m4 and m6 alone are noisy: keep m6 (0 in lock) and
                 # take m4 from what is left once m5 and m6 are undone (frame_to_vec_idx)
@@ -224,6 +254,7 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
                     r0, r1, r2 = cb * cc, -cb * sc, sbb
                 else:  # row 0 of Ry(m5) Rx(m6)
                     r0, r1, r2 = cb, sbb * sc, sbb * cc
+                Y = _mul(c3m, Z)
                 m4 = math.atan2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
                                 Y[0] * r0 + Y[1] * r1 + Y[2] * r2)
             m6 = s6 * m6
@@ -231,9 +262,9 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             wrist_singular = sb < SINGULAR_TOL
             f5 = -m5 if zyz else math.pi - m5
             # the arm's joints are the same in both wrist configurations: once
-            qq[0], ok0 = range1(wrap1(_joint(P, 0, m1)), P[P_LO], P[P_HI], True)
-            qq[1], ok1 = range1(wrap1(_joint(P, 1, m2)), P[P_LO + 1], P[P_HI + 1], True)
-            qq[2], ok2 = range1(wrap1(_joint(P, 2, m3)), P[P_LO + 2], P[P_HI + 2], True)
+            qq[0], ok0 = _rw(wrap1(_joint(P, 0, m1)), P[P_LO], P[P_HI])
+            qq[1], ok1 = _rw(wrap1(_joint(P, 1, m2)), P[P_LO + 1], P[P_HI + 1])
+            qq[2], ok2 = _rw(wrap1(_joint(P, 2, m3)), P[P_LO + 2], P[P_HI + 2])
             arm_inside = ok0 & ok1 & ok2
             qq[3] = _joint(P, 3, m4)
             qq[4] = _joint(P, 4, m5)
@@ -246,7 +277,10 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             # wrist bit 0 = no flip: sin(q5) >= 0
             k_nf = 4 * s + 2 * e
             k_f = k_nf + 1
-            if math.sin(qq[4]) < 0.0:
+            # sin(dir * m5) < 0 exactly when dir * m5 < 0: m5 lies in [0, pi] (ZYZ) or
+            # [-pi/2, pi/2] (ZYX)
+            flip = qq[4] < 0.0 if q5_plain else math.sin(qq[4]) < 0.0
+            if flip:
                 k_nf, k_f = k_f, k_nf
             _put(P, qq, qq, q, w, i, k_nf, arm_inside, unreach, singular)
             _put(P, qq, qf, q, w, i, k_f, arm_inside, unreach, singular)
@@ -259,6 +293,17 @@ def _joint(P: np.ndarray, j: int, mj: float) -> float:
 
 
 @numba.njit(cache=True, inline="always")
+def _rw(v: float, lo: float, hi: float) -> tuple[float, bool]:
+    """``range1(v, lo, hi, True)`` of a wrapped value v in [-pi, pi): no +-360 deg
+    alternative can lie inside a range within (-pi, pi), which most are."""
+    if v >= lo - RANGE_EPS and v <= hi + RANGE_EPS:
+        return v, True
+    if lo - RANGE_EPS > -math.pi and hi + RANGE_EPS < math.pi:
+        return v, False
+    return range1(v, lo, hi, True)
+
+
+@numba.njit(cache=True, inline="always")
 def _put(P: np.ndarray, arm: np.ndarray, wrist: np.ndarray, q: np.ndarray, w: np.ndarray,
          i: int, k: int, arm_inside: bool, unreach: bool, singular: bool) -> None:
     """Configuration k of target i: the arm's joints (wrapped and in range already), the
@@ -267,23 +312,25 @@ def _put(P: np.ndarray, arm: np.ndarray, wrist: np.ndarray, q: np.ndarray, w: np
     for j in range(3):
         q[i, k, j] = arm[j]
     for j in range(3, 6):
-        val, ok = range1(wrap1(wrist[j]), P[P_LO + j], P[P_HI + j], True)
+        val, ok = _rw(wrap1(wrist[j]), P[P_LO + j], P[P_HI + j])
         q[i, k, j] = val
         inside = inside & ok
     w[i, k] = rank(unreach, inside, singular)
 
 
 @numba.njit(SOLVER_SIG, cache=True, parallel=True)
-def solve(T: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def solve(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray) -> None:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 8, 6)`` joint
-    values [rad], ``w (n, 8)`` warning codes."""
+    values [rad], ``w (n, 8)`` warning codes, written into the caller's arrays (numpy
+    allocates them: its large arrays start on huge pages, numba's would fault in page by
+    page)."""
     n = T.shape[0]
-    q = np.empty((n, 8, 6))
-    w = np.empty((n, 8), dtype=np.int64)
+    if q.shape[0] != n or q.shape[1] != 8 or q.shape[2] != 6 or w.shape[0] != n \
+            or w.shape[1] != 8:
+        raise ValueError("opw.solve: q must be (n, 8, 6) and w (n, 8)")
     if n < PARALLEL_MIN:
         _block(T, P, 0, n, q, w)
     else:
         blocks = (n + BLOCK - 1) // BLOCK
         for k in prange(blocks):
             _block(T, P, k * BLOCK, min(n, (k + 1) * BLOCK), q, w)
-    return q, w

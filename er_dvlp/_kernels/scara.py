@@ -17,7 +17,7 @@ from numba import prange
 
 from ._scalar import SOLVER_SIG, range1, rank, sssa_cs, wrap1
 
-__all__ = ["NP", "PARALLEL_MIN", "solve"]
+__all__ = ["CONFIGS", "DOFS", "NP", "PARALLEL_MIN", "solve"]
 
 P_AINV = 0      # A^-1, 3 x 4 row-major: base -> frame of axis 1 with z along the axes
 P_CTIP = 12     # the wrist point in the TIP frame (3)
@@ -41,6 +41,9 @@ NP = 62
 
 #: The elbow rule of er_dvlp.solvers.opw (the same value: tested).
 ELBOW_TOL = 1e-5
+#: Configurations and joints of one answer.
+CONFIGS = 2
+DOFS = 4
 PARALLEL_MIN = 512
 BLOCK = 128
 
@@ -116,16 +119,16 @@ def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
 
 
 @numba.njit(SOLVER_SIG, cache=True, parallel=True)
-def solve(T: np.ndarray, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def solve(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray) -> None:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 2, 4)`` joint
-    values [rad, mm], ``w (n, 2)`` warning codes."""
+    values [rad, mm], ``w (n, 2)`` warning codes, written into the caller's arrays."""
     n = T.shape[0]
-    q = np.empty((n, 2, 4))
-    w = np.empty((n, 2), dtype=np.int64)
+    if q.shape[0] != n or q.shape[1] != 2 or q.shape[2] != 4 or w.shape[0] != n \
+            or w.shape[1] != 2:
+        raise ValueError("scara.solve: q must be (n, 2, 4) and w (n, 2)")
     if n < PARALLEL_MIN:
         _block(T, P, 0, n, q, w)
     else:
         blocks = (n + BLOCK - 1) // BLOCK
         for k in prange(blocks):
             _block(T, P, k * BLOCK, min(n, (k + 1) * BLOCK), q, w)
-    return q, w

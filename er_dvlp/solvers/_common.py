@@ -54,16 +54,27 @@ def put_joint_data(P: NDArray[np.float64], K: Any, robot: Robot) -> None:
 _THREADS = threading.Lock()
 
 
-def run_kernel(kernel: Any, T: NDArray[np.float64], P: NDArray[np.float64],
-               parallel_min: int) -> Any:
-    """``kernel(T, P)``; batches large enough to use numba's threads take turns between
-    Python threads: numba's fallback threading layer (workqueue, where neither OpenMP
-    nor TBB is installed) aborts the process when two threads launch parallel work at
-    once. Smaller batches run on the calling thread and never wait."""
-    if T.shape[0] < parallel_min:
-        return kernel(T, P)
-    with _THREADS:
-        return kernel(T, P)
+def run_kernel(K: Any, T: NDArray[np.float64], P: NDArray[np.float64],
+               q: NDArray[np.float64] | None = None, w: NDArray[np.int64] | None = None
+               ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """``K.solve(T, P, q, w)`` for kernel module K (``CONFIGS``, ``DOFS``,
+    ``PARALLEL_MIN``): the answers of targets ``T (n, 4, 4)`` into ``q (n, CONFIGS,
+    DOFS)`` and ``w (n, CONFIGS)``, allocated here unless given (C-contiguous).
+
+    Batches large enough to use numba's threads take turns between Python threads:
+    numba's fallback threading layer (workqueue, where neither OpenMP nor TBB is
+    installed) aborts the process when two threads launch parallel work at once. Smaller
+    batches run on the calling thread and never wait."""
+    n = T.shape[0]
+    if q is None or w is None:
+        q = np.empty((n, K.CONFIGS, K.DOFS))
+        w = np.empty((n, K.CONFIGS), dtype=np.int64)
+    if n < K.PARALLEL_MIN:
+        K.solve(T, P, q, w)
+    else:
+        with _THREADS:
+            K.solve(T, P, q, w)
+    return q, w
 
 
 def targets(robot: Robot, bTt: Any, number: int) -> NDArray[np.float64]:
@@ -79,11 +90,19 @@ def targets(robot: Robot, bTt: Any, number: int) -> NDArray[np.float64]:
 
 BatchSolver = Callable[[Robot, NDArray[np.float64]], tuple[NDArray[np.float64],
                                                             NDArray[np.int64]]]
+#: ``kernel_of(robot) -> (K, P)``: a solver's kernel module and the robot's parameter
+#: array (a KinematicsError for a robot the solver does not take).
+KernelOf = Callable[[Robot], tuple[Any, NDArray[np.float64]]]
 
 
-def single_and_batch(solve: BatchSolver) -> tuple[Callable[..., None], Callable[..., Any]]:
+def single_and_batch(solve: BatchSolver, kernel_of: KernelOf | None = None
+                     ) -> tuple[Callable[..., None], Callable[..., Any]]:
     """``inverse(bTt)`` (EASY-ROB style, fills the context) and ``inverse_batch(T)``, both
-    through the one batch function ``solve(robot, T (N, 4, 4))`` (one target is N = 1)."""
+    through the one batch function ``solve(robot, T (N, 4, 4))`` (one target is N = 1).
+
+    ``kernel_of`` (solvers with a kernel of :func:`run_kernel`'s form) is kept as
+    ``inverse_batch.kernel_of``: the host resolves it once per robot and then calls the
+    kernel itself, with its own checked targets and result arrays."""
 
     def inverse(bTt: NDArray[np.float64]) -> None:
         ctx = current()
@@ -95,4 +114,5 @@ def single_and_batch(solve: BatchSolver) -> tuple[Callable[..., None], Callable[
     def inverse_batch(T: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         return solve(current().robot, T)
 
+    inverse_batch.kernel_of = kernel_of  # type: ignore[attr-defined]
     return inverse, inverse_batch

@@ -13,7 +13,7 @@ NUMBER = 17
 NAME = "KUKA KR series"
 CONFIG_LABELS = opw.CONFIG_LABELS
 
-inverse, inverse_batch = single_and_batch(opw.solve)
+inverse, inverse_batch = single_and_batch(opw.solve, opw.kernel_of)
 
 
 @hookimpl

@@ -25,6 +25,7 @@ tolerance is the absolute :data:`~er_dvlp.solvers._common.REACH_TOL` (mm).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,7 +36,7 @@ from ..frames import EulerOrder, _inv_frames, rot
 from ..robot import Robot
 from ._common import REACH_TOL, kernel_params, put_joint_data, run_kernel, targets
 
-__all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "solve"]
+__all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "kernel_of", "solve"]
 
 Array = NDArray[np.float64]
 
@@ -227,6 +228,8 @@ def _params(robot: Robot) -> Array:
     P[K.P_DELTA] = float(np.arctan2(g.L3v[1], g.L3v[0]) - np.arctan2(g.L2v[1], g.L2v[0]))
     P[K.P_CDELTA], P[K.P_SDELTA] = np.cos(P[K.P_DELTA]), np.sin(P[K.P_DELTA])
     P[K.P_ALPHA], P[K.P_B] = g.alpha, g.b
+    P[K.P_CALPHA], P[K.P_SALPHA] = np.cos(g.alpha), np.sin(g.alpha)
+    P[K.P_Q5PLAIN] = 1.0 if robot.offsets[4] == 0.0 and robot._bias[4] == 0.0 else 0.0
     P[K.P_S2], P[K.P_S3], P[K.P_S6] = g.s2, g.s3, g.s6
     P[K.P_ZYZ] = 1.0 if g.order == EulerOrder.ZYZ else 0.0
     P[K.P_SING] = SINGULAR_TOL * g.size
@@ -245,10 +248,15 @@ def params(robot: Robot) -> Array:
     return kernel_params(robot, "opw-kernel", lambda: _params(robot))
 
 
+def kernel_of(robot: Robot) -> tuple[Any, Array]:
+    """The kernel module and ``robot``'s parameter array (a KinematicsError for a robot
+    outside the family)."""
+    return load("opw"), params(robot)
+
+
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """All 8 configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
     alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
     P = params(robot)
-    K = load("opw")
-    return run_kernel(K.solve, targets(robot, bTt, 17), P, K.PARALLEL_MIN)  # type: ignore[no-any-return]
+    return run_kernel(load("opw"), targets(robot, bTt, 17), P)

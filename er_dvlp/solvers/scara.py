@@ -127,15 +127,20 @@ def params(robot: Robot) -> Array:
     return kernel_params(robot, "scara-kernel", lambda: _params(robot))
 
 
+def kernel_of(robot: Robot) -> tuple[Any, Array]:
+    """The kernel module and ``robot``'s parameter array (a KinematicsError for a robot
+    outside the family)."""
+    return load("scara"), params(robot)
+
+
 def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     """Both configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
     ``q (N, 2, 4)`` [rad, mm] and ``warnings (N, 2)``. One target is a batch of one."""
     P = params(robot)
-    K = load("scara")
-    return run_kernel(K.solve, targets(robot, bTt, NUMBER), P, K.PARALLEL_MIN)  # type: ignore[no-any-return]
+    return run_kernel(load("scara"), targets(robot, bTt, NUMBER), P)
 
 
-inverse, inverse_batch = single_and_batch(solve)
+inverse, inverse_batch = single_and_batch(solve, kernel_of)
 
 
 @hookimpl

@@ -21,16 +21,26 @@ CONFIG_LABELS = opw.CONFIG_LABELS
 Array = NDArray[np.float64]
 
 
-def solve(robot: Robot, T: Array) -> tuple[Array, NDArray[np.int64]]:
-    """:func:`er_dvlp.solvers.opw.solve` for a robot with a ``[standard]`` table."""
+def _standard(robot: Robot) -> None:
     if robot.kinematics != "standard":
         raise KinematicsError(
             f"{robot.name} is described as {robot.kinematics!r}; {NUMBER} ({NAME}) solves "
             "robots with a [standard] table; use 17 for any ortho-parallel arm")
+
+
+def solve(robot: Robot, T: Array) -> tuple[Array, NDArray[np.int64]]:
+    """:func:`er_dvlp.solvers.opw.solve` for a robot with a ``[standard]`` table."""
+    _standard(robot)
     return opw.solve(robot, T)
 
 
-inverse, inverse_batch = single_and_batch(solve)
+def kernel_of(robot: Robot) -> tuple[Any, Array]:
+    """:func:`er_dvlp.solvers.opw.kernel_of` for a robot with a ``[standard]`` table."""
+    _standard(robot)
+    return opw.kernel_of(robot)
+
+
+inverse, inverse_batch = single_and_batch(solve, kernel_of)
 
 
 @hookimpl
