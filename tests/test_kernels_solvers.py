@@ -184,3 +184,69 @@ def test_built_ins_register_their_configuration_labels():
     sr = er.Host(ROBOTS / "sr6_dh.toml", entry_points=False)
     assert kr.entry(17).labels == opw.CONFIG_LABELS == kr.entry(15).labels
     assert sr.entry(19).labels == scara.CONFIG_LABELS == ("right arm", "left arm")
+
+
+def _atan2_batch():
+    import math
+
+    import numba
+
+    from er_dvlp._kernels._scalar import atan2
+
+    @numba.njit
+    def run(y, x, out, ref):  # type: ignore[no-untyped-def]
+        for i in range(y.size):
+            out[i] = atan2(y[i], x[i])
+            ref[i] = math.atan2(y[i], x[i])
+
+    return run
+
+
+def test_the_kernels_atan2_is_within_2_5_ulp_of_the_true_angle():
+    """The solver kernels' own atan2 (half the cost of libm's) against atan2 in extended
+    precision, over the plane, wide exponents, near the axes and diagonals and on the
+    unit circle; where long double is only double, against libm's (within 3 ulp)."""
+    run = _atan2_batch()
+    rng = np.random.default_rng(7)
+    n = 100_000
+    t = rng.uniform(-4.0, 4.0, n)
+    sets = {
+        "plane": (rng.normal(size=n), rng.normal(size=n)),
+        "exponents": (rng.normal(size=n) * 10.0 ** rng.uniform(-300, 300, n),
+                      rng.normal(size=n) * 10.0 ** rng.uniform(-300, 300, n)),
+        "near the axes": (rng.normal(size=n) * 1e-9, rng.normal(size=n)),
+        "near the diagonals": (1.0 + rng.normal(size=n) * 1e-6,
+                               np.sign(rng.normal(size=n)) * (1.0 + rng.normal(size=n) * 1e-9)),
+        "octant borders": (np.tan(np.pi / 8) * (1.0 + rng.normal(size=n) * 1e-12),
+                           np.sign(rng.normal(size=n))),
+        "unit circle": (np.sin(t), np.cos(t)),
+    }
+    extended = np.finfo(np.longdouble).precision > np.finfo(np.float64).precision
+    for name, (y, x) in sets.items():
+        out, lib = np.empty(n), np.empty(n)
+        run(y, x, out, lib)
+        if extended:
+            ref = np.arctan2(y.astype(np.longdouble), x.astype(np.longdouble))
+            err = np.abs((out - ref).astype(np.float64)) / np.spacing(np.abs(out))
+            assert err.max() <= 2.5, (name, err.max())
+        else:  # pragma: no cover - platforms without extended precision
+            assert (np.abs(out - lib) / np.spacing(np.abs(lib))).max() <= 3.0, name
+
+
+def test_the_kernels_atan2_keeps_libms_special_values():
+    """Signed zeros, exact axes, infinities and NaN: what math.atan2 gives, sign and all."""
+    import math
+
+    run = _atan2_batch()
+    inf, nan = math.inf, math.nan
+    pairs = [(0.0, 1.0), (-0.0, 1.0), (0.0, -1.0), (-0.0, -1.0), (0.0, 0.0), (-0.0, -0.0),
+             (0.0, -0.0), (1.0, 0.0), (-1.0, -0.0), (1.0, 1.0), (-1.0, -1.0), (3.0, -3.0),
+             (inf, 1.0), (1.0, -inf), (-inf, inf), (nan, 1.0), (1.0, nan), (5e-324, 1.0),
+             (1.0, 5e-324), (1e308, 1e-308), (-1e-308, -1e308)]
+    y = np.array([p[0] for p in pairs])
+    x = np.array([p[1] for p in pairs])
+    out, lib = np.empty(len(pairs)), np.empty(len(pairs))
+    run(y, x, out, lib)
+    for p, a, b in zip(pairs, out, lib, strict=True):
+        assert (math.isnan(a) and math.isnan(b)) or (
+            a == b and math.copysign(1.0, a) == math.copysign(1.0, b)), (p, a, b)

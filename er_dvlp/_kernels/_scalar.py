@@ -18,7 +18,8 @@ import math
 import numba
 from numba import float64, int64, types
 
-__all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "range1", "rank", "sssa_cs", "wrap1"]
+__all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "atan2", "range1", "rank", "sssa_cs",
+           "wrap1"]
 
 #: Signature of a solver kernel: targets (n, 4, 4) in any layout, read-only or not, the
 #: read-only parameter array, and the arrays it writes: joint values (n, configs, dofs),
@@ -32,6 +33,55 @@ GIMBAL_EPS = 1e-12
 RANGE_EPS = 1e-9
 TWO_PI = 2.0 * math.pi
 HALF_INV_PI = 0.5 / math.pi
+
+
+# atan(u) = u + u s g(s), s = u^2, |u| <= tan(pi/8): g's coefficients (lowest first), a
+# Chebyshev fit on s in [0, 0.175] in extended precision (scripts/atan_coefficients.py)
+_G = (-0.3333333333333333, 0.19999999999994977, -0.14285714284521767, 0.11111111002659595,
+      -0.0909090404796585, 0.07692170664936131, -0.06664333687613365, 0.0585660155701294,
+      -0.05077362985221576, 0.038998845951337874, -0.018893174843096012)
+_TAN_PI_8 = 0.41421356237309503
+_PI_2 = 0.5 * math.pi
+_PI_4 = 0.25 * math.pi
+# what the doubles pi, pi/2, pi/4 lack of the true values
+_PI_LO = 1.2246467991473532e-16
+_PI_2_LO = 6.123233995736766e-17
+_PI_4_LO = 3.061616997868383e-17
+
+
+@numba.njit(cache=True)
+def _atan_small(u: float) -> float:
+    """atan(u) for |u| <= tan(pi/8) (+ rounding): the polynomial in pairs (Estrin), so
+    that its multiplications overlap."""
+    s = u * u
+    s2 = s * s
+    s4 = s2 * s2
+    q0 = (_G[0] + _G[1] * s) + (_G[2] + _G[3] * s) * s2
+    q1 = (_G[4] + _G[5] * s) + (_G[6] + _G[7] * s) * s2
+    q2 = (_G[8] + _G[9] * s) + _G[10] * s2
+    return u + u * (s * (q0 + (q1 + q2 * s4) * s4))
+
+
+@numba.njit(cache=True)
+def atan2(y: float, x: float) -> float:
+    """``math.atan2(y, x)`` [rad] to within 2.5 ulp at half its cost: the solver kernels
+    take a dozen per target. Zeros, infinities and NaN go to ``math.atan2`` (the same
+    signs and special values); otherwise the octant is reduced to ``|u| <= tan(pi/8)``
+    with one division and :func:`_atan_small` evaluated there (tests/test_kernels_solvers.py
+    holds it to extended-precision references)."""
+    ax = abs(x)
+    ay = abs(y)
+    if not (ax < math.inf and ay < math.inf) or (ax == 0.0 and ay == 0.0):
+        return math.atan2(y, x)
+    if ay <= _TAN_PI_8 * ax:
+        r = _atan_small(ay / ax)
+    elif ax <= _TAN_PI_8 * ay:
+        r = _PI_2 - (_atan_small(ax / ay) - _PI_2_LO)
+    else:
+        r = _PI_4 + (_atan_small((ay - ax) / (ay + ax)) + _PI_4_LO)
+    if x < 0.0:
+        r = math.pi - (r - _PI_LO)
+    return math.copysign(r, y)
 
 
 @numba.njit(cache=True, inline="always")

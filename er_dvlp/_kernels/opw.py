@@ -18,7 +18,7 @@ import numba
 import numpy as np
 from numba import prange
 
-from ._scalar import GIMBAL_EPS, RANGE_EPS, SOLVER_SIG, range1, rank, sssa_cs, wrap1
+from ._scalar import GIMBAL_EPS, RANGE_EPS, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
 
 __all__ = ["CONFIGS", "DOFS", "NP", "PARALLEL_MIN", "solve"]
 
@@ -164,7 +164,7 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
     # axis 1: shoulder front (+kappa) / back (-kappa); cos and sin of psi - alpha and of
     # kappa from the wrist centre's coordinates (no trigonometry per shoulder)
     rr = math.sqrt(cx0 * cx0 + cy0 * cy0)
-    psi = math.atan2(cy0, cx0)
+    psi = atan2(cy0, cx0)
     if rr > 0.0:
         ratio = b / rr
         cpsi = cx0 / rr
@@ -212,7 +212,7 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             # also give its cosine and sine
             dot = d0 * V0 + d1 * V1
             cross = d1 * V0 - d0 * V1
-            m2 = s2 * math.atan2(cross, dot)
+            m2 = s2 * atan2(cross, dot)
             m3 = s3 * phi
             nv = D * math.sqrt(V0 * V0 + V1 * V1)
             if nv > 0.0:
@@ -230,17 +230,17 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
                 y5 = _ye(c3m, Z, 1, 2)
                 y8 = _ye(c3m, Z, 2, 2)
                 sb = math.sqrt(y2 * y2 + y5 * y5)
-                m5 = math.atan2(sb, y8)
-                m4 = math.atan2(y5, y2)
-                m6 = math.atan2(y7, -y6)
+                m5 = atan2(sb, y8)
+                m4 = atan2(y5, y2)
+                m6 = atan2(y7, -y6)
             else:
                 y0 = _ye(c3m, Z, 0, 0)
                 y3 = _ye(c3m, Z, 1, 0)
                 y8 = _ye(c3m, Z, 2, 2)
                 sb = math.sqrt(y0 * y0 + y3 * y3)
-                m5 = math.atan2(-y6, sb)
-                m4 = math.atan2(y3, y0)
-                m6 = math.atan2(y7, y8)
+                m5 = atan2(-y6, sb)
+                m4 = atan2(y3, y0)
+                m6 = atan2(y7, y8)
             if sb < SINGULAR_TOL:
                 # next to gimbal lock m4 and m6 alone are noisy: keep m6 (0 in lock) and
                 # take m4 from what is left once m5 and m6 are undone (frame_to_vec_idx)
@@ -255,7 +255,7 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
                 else:  # row 0 of Ry(m5) Rx(m6)
                     r0, r1, r2 = cb, sbb * sc, sbb * cc
                 Y = _mul(c3m, Z)
-                m4 = math.atan2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
+                m4 = atan2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
                                 Y[0] * r0 + Y[1] * r1 + Y[2] * r2)
             m6 = s6 * m6
             # |sin q5| (ZYZ) or |cos q5| (ZYX) below SINGULAR_TOL: sb is that value
