@@ -69,6 +69,41 @@ def samples(robot: er.Robot, n: int, seed: int = 0) -> np.ndarray:
     return np.random.default_rng(seed).uniform(lo, hi, (n, robot.dofs))
 
 
+def _floor_call(robot: er.Robot) -> Callable[[np.ndarray], object]:
+    """What every host call of a plugin must do and nothing else, without function
+    layers: check and copy the target, make it read-only, set the context, call, check
+    the answer, return a read-only result. The host's overhead cannot go below this."""
+    from er_dvlp._kernels import load
+    from er_dvlp._results import InverseResult
+    from er_dvlp.context import _ACTIVE, KinContext
+
+    kernels = load("host")
+    check, bad_one = kernels.check_target, kernels.bad_one
+    ctx = KinContext(robot, np.zeros(robot.dofs), 1)
+    dofs = robot.dofs
+
+    def call(bTt: np.ndarray) -> object:
+        T = np.empty((1, 4, 4))
+        if check(bTt, 1e-6, T):
+            raise ValueError("not a frame")
+        T.setflags(write=False)
+        token = _ACTIVE.set(ctx)
+        try:
+            ans = [(er.inq_q_solut(), er.WARN_OK)]  # the trivial plugin, inline
+        finally:
+            _ACTIVE.reset(token)
+        q = np.empty((1, dofs))
+        w = np.empty(1, np.int64)
+        qk, wk = ans[0]
+        w[0] = wk
+        q[0] = qk
+        if bad_one(q, w, 0, 6) >= 0:
+            raise ValueError("bad answer")
+        return InverseResult(q, w, (), 5, 0, "trivial", ("cfg 0",))
+
+    return call
+
+
 def bench_host() -> None:
     header("Host overhead, trivial plugin (returns the current joints)")
     with tempfile.TemporaryDirectory() as tmp:
@@ -87,10 +122,14 @@ def bench_host() -> None:
         with er.activate(h.robot):
             t_plugin = timed(lambda: e.inverse(T), number=5000)
         t_call = timed(lambda: h.inverse(T, number=5), number=5000)
+        floor = _floor_call(h.robot)
+        t_floor = timed(lambda: floor(T), number=5000)
     over = t_call - t_plugin
     row("host.inverse, one target", f"{t_call * 1e6:.1f} us")
     row("overhead beyond the plugin", f"{over * 1e6:.1f} us", "<= 2 us",
         "yes" if over <= 2e-6 else "no")
+    row("floor: the same guarantees, nothing else (benchmarks/bench.py _floor_call)",
+        f"{(t_floor - t_plugin) * 1e6:.1f} us")
 
 
 def bench_opw() -> None:
@@ -112,10 +151,10 @@ def bench_opw() -> None:
     row("host.inverse batch of 200k, poses/s", f"{n / t_host / 1e6:.2f} M")
     t1 = timed(lambda: h.inverse(T[0], number=17), number=2000)
     row("single host.inverse", f"{t1 * 1e6:.1f} us", "<= 5 us", "yes" if t1 <= 5e-6 else "no")
-    e = h.entry(17)
-    with er.activate(r):
-        tb = timed(lambda: e.inverse_batch(T[:1]), number=5000)
-    row("inverse_batch of one target (what the host calls)", f"{tb * 1e6:.2f} us", "~1 us")
+    K, P = opw.kernel_of(r)
+    T1, q1, w1 = T[:1].copy(), np.empty((1, 8, 6)), np.empty((1, 8), dtype=np.int64)
+    tk = timed(lambda: K.solve(T1, P, q1, w1), number=5000)
+    row("the kernel on one target (what the host calls)", f"{tk * 1e6:.2f} us")
     tv = timed(lambda: opw.solve(r, T[:1]), number=5000)
     row("opw.solve with N = 1", f"{tv * 1e6:.2f} us")
     ratio = _peak_ratio("opw", "kr125_universal.toml", 500_000)

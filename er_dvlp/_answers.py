@@ -100,7 +100,7 @@ def from_pairs(e: KinematicsEntry, ans: Any, configs: int, dofs: int,
         except (TypeError, ValueError):
             raise KinematicsError(f"{who(e)}: configuration {k} is not a (q, warning) pair "
                                   f"with q of {dofs} values: {p!r}") from None
-        if type(wk) is not int and not _is_code(wk):
+        if type(wk) is not int and type(wk) is not Warn and not _is_code(wk):
             raise KinematicsError(f"{who(e)}: configuration {k} has warning {wk!r} "
                                   f"({type(wk).__name__}); a warning is an integer WARN_* "
                                   "code (WARN_OK, WARN_UNREACH, ...)")

@@ -15,7 +15,7 @@ import numba
 import numpy as np
 from numba import prange
 
-from ._scalar import SOLVER_SIG, range1, rank, sssa_cs, wrap1
+from ._scalar import SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
 
 __all__ = ["CONFIGS", "DOFS", "NP", "PARALLEL_MIN", "solve"]
 
@@ -89,15 +89,15 @@ def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
         d22 = R20 * P[g + 6] + R21 * P[g + 7] + R22 * P[g + 8]
         if math.hypot(d02, d12) > P[P_TILT] or d22 < 0.0:  # tilted, or upside down
             unreach = True
-        psi = math.atan2(d10, d00)
-        ang_c = math.atan2(c1, c0)
+        psi = atan2(d10, d00)
+        ang_c = atan2(c1, c0)
         for k in range(2):
             phi = (acos_e if k == 0 else -acos_e) - P[P_DELTA]
             cp = math.cos(phi)
             sp = math.sin(phi)
             V0 = P[P_L1V] + cp * P[P_L2V] - sp * P[P_L2V + 1]
             V1 = P[P_L1V + 1] + sp * P[P_L2V] + cp * P[P_L2V + 1]
-            rot1 = ang_c - math.atan2(V1, V0)
+            rot1 = ang_c - atan2(V1, V0)
             inside = True
             for j in range(4):
                 if j == 0:
