@@ -157,9 +157,11 @@ def bench_opw() -> None:
     row("the kernel on one target (what the host calls)", f"{tk * 1e6:.2f} us")
     tv = timed(lambda: opw.solve(r, T[:1]), number=5000)
     row("opw.solve with N = 1", f"{tv * 1e6:.2f} us")
-    ratio = _peak_ratio("opw", "kr125_universal.toml", 500_000)
-    row("memory of a batch of 500k, times its result size", f"{ratio:.2f}x", "<= 2x",
-        "yes" if ratio <= 2 else "no")
+    for number in (None, 17):
+        ratio = _peak_ratio("opw", "kr125_universal.toml", 500_000, number)
+        what = "opw.solve" if number is None else "host.inverse"
+        row(f"memory of a batch of 500k, {what}, times its result size", f"{ratio:.2f}x",
+            "<= 2x", "yes" if ratio <= 2 else "no")
 
 
 _PEAK = """
@@ -172,16 +174,24 @@ m.solve(r, T[:10])
 page = resource.getpagesize()
 with open("/proc/self/statm") as f:
     now = int(f.read().split()[1]) * page  # resident now [bytes]
-q, w = m.solve(r, T)
+if {host}:  # the whole host.inverse call: check and copy in blocks, then the kernel
+    h = er.Host(r, entry_points=False)
+    res = h.inverse(T, number={number})
+    q, w = res.q, res.warnings
+else:
+    q, w = m.solve(r, T)
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # peak so far [bytes]
 print((peak - now) / (q.nbytes + w.nbytes))
 """
 
 
-def _peak_ratio(mod: str, robot: str, n: int) -> float:
+def _peak_ratio(mod: str, robot: str, n: int, number: int | None = None) -> float:
     """Peak resident memory of a fresh process while it solves n targets, above what it
-    held before, over the result's size (Linux: /proc/self/statm, ru_maxrss in KiB)."""
-    code = _PEAK.format(mod=mod, robot=str(ROBOTS / robot), n=n)
+    held before, over the result's size (Linux: /proc/self/statm, ru_maxrss in KiB);
+    through ``host.inverse(T, number=number)`` where a number is given, else the solver
+    module's ``solve``."""
+    code = _PEAK.format(mod=mod, robot=str(ROBOTS / robot), n=n, host=number is not None,
+                        number=number)
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True,
                          text=True)
     return float(out.stdout.split()[-1])
@@ -195,9 +205,11 @@ def bench_scara() -> None:
     scara.solve(r, T[:10])
     t = timed(lambda: scara.solve(r, T), repeat=3)
     row("batch of 1 M, poses/s", f"{n / t / 1e6:.2f} M")
-    ratio = _peak_ratio("scara", "sr6_dh.toml", n)
-    row("memory of a batch of 1 M, times its result size", f"{ratio:.2f}x", "<= 2x",
-        "yes" if ratio <= 2 else "no")
+    for number in (None, 19):
+        ratio = _peak_ratio("scara", "sr6_dh.toml", n, number)
+        what = "scara.solve" if number is None else "host.inverse"
+        row(f"memory of a batch of 1 M, {what}, times its result size", f"{ratio:.2f}x",
+            "<= 2x", "yes" if ratio <= 2 else "no")
     t1 = timed(lambda: scara.solve(r, T[:1]), number=5000)
     row("scara.solve with N = 1", f"{t1 * 1e6:.2f} us")
 

@@ -52,9 +52,12 @@ def main() -> None:
                     help="only this target (repeatable)")
     ap.add_argument("--corpus", action="store_true",
                     help="run the corpus of correct plugins at the thorough profile instead")
+    ap.add_argument("--only", action="append", metavar="ROBOT:SLOT",
+                    help="with --corpus: only this robot and slot, e.g. ur5_dh:2 "
+                         "(repeatable)")
     args = ap.parse_args()
     if args.corpus:
-        corpus(args.seed)
+        corpus(args.seed, args.only)
         return
     print("| plugin | sites | sampled | oracle kills | kit kills of those | kill rate | "
           "kit only | seconds |\n|---|---|---|---|---|---|---|---|")
@@ -88,10 +91,13 @@ def main() -> None:
         print(n)
 
 
-def corpus(seed: int) -> None:
-    """Every corpus variant on both arms, 1000 examples per property; prints failures."""
+def corpus(seed: int, only: list[str] | None = None) -> None:
+    """Every corpus variant on both arms (or the ``robot:slot`` pairs of ``only``), 1000
+    examples per property; prints failures."""
     for robot in ("kr125_dh", "ur5_dh"):
         for slot in range(2, 9):
+            if only and f"{robot}:{slot}" not in only:
+                continue
             t0 = time.perf_counter()
             report = check_kinematics(ROOT / "tutorial" / "robots" / f"{robot}.toml", slot,
                                       plugins=[CORPUS], entry_points=False, examples=1000,
