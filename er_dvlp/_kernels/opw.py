@@ -72,11 +72,9 @@ BLOCK = 64
 @numba.njit(cache=True, error_model="numpy")
 def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
            w: np.ndarray) -> None:
-    """The 8 configurations of targets i0..i1-1 into q, w (scratch allocated once)."""
-    qq = np.empty(6)
-    qf = np.empty(6)
+    """The 8 configurations of targets i0..i1-1 into q, w."""
     for i in range(i0, i1):
-        _one(T, P, i, q, w, qq, qf)
+        _one(T, P, i, q, w)
 
 
 # 3 x 3 matrices as 9-tuples, row-major: they stay in registers
@@ -123,8 +121,7 @@ def _turn(M: tuple[float, ...], ax: int, c: float, s: float) -> tuple[float, ...
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq: np.ndarray,
-         qf: np.ndarray) -> None:
+def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> None:
     """The 8 configurations of target i into q[i], w[i].
 
     The wrist rotation is ``Y = C R3^T R_t K`` with ``R3`` the rotation after axis 3,
@@ -262,16 +259,11 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             wrist_singular = sb < SINGULAR_TOL
             f5 = -m5 if zyz else math.pi - m5
             # the arm's joints are the same in both wrist configurations: once
-            qq[0], ok0 = _rw(wrap1(_joint(P, 0, m1)), P[P_LO], P[P_HI])
-            qq[1], ok1 = _rw(wrap1(_joint(P, 1, m2)), P[P_LO + 1], P[P_HI + 1])
-            qq[2], ok2 = _rw(wrap1(_joint(P, 2, m3)), P[P_LO + 2], P[P_HI + 2])
+            a0, ok0 = _rw(wrap1(_joint(P, 0, m1)), P[P_LO], P[P_HI])
+            a1, ok1 = _rw(wrap1(_joint(P, 1, m2)), P[P_LO + 1], P[P_HI + 1])
+            a2, ok2 = _rw(wrap1(_joint(P, 2, m3)), P[P_LO + 2], P[P_HI + 2])
             arm_inside = ok0 & ok1 & ok2
-            qq[3] = _joint(P, 3, m4)
-            qq[4] = _joint(P, 4, m5)
-            qq[5] = _joint(P, 5, m6)
-            qf[3] = _joint(P, 3, m4 + math.pi)
-            qf[4] = _joint(P, 4, f5)
-            qf[5] = _joint(P, 5, m6 + math.pi * s6)
+            j5 = _joint(P, 4, m5)
             unreach = shoulder_unreach or elbow_unreach
             singular = shoulder_singular or elbow_singular or wrist_singular
             # wrist bit 0 = no flip: sin(q5) >= 0
@@ -279,11 +271,14 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray, qq:
             k_f = k_nf + 1
             # sin(dir * m5) < 0 exactly when dir * m5 < 0: m5 lies in [0, pi] (ZYZ) or
             # [-pi/2, pi/2] (ZYX)
-            flip = qq[4] < 0.0 if q5_plain else math.sin(qq[4]) < 0.0
+            flip = j5 < 0.0 if q5_plain else math.sin(j5) < 0.0
             if flip:
                 k_nf, k_f = k_f, k_nf
-            _put(P, qq, qq, q, w, i, k_nf, arm_inside, unreach, singular)
-            _put(P, qq, qf, q, w, i, k_f, arm_inside, unreach, singular)
+            _put(P, q, w, i, k_nf, a0, a1, a2, _joint(P, 3, m4), j5, _joint(P, 5, m6),
+                 arm_inside, unreach, singular)
+            _put(P, q, w, i, k_f, a0, a1, a2, _joint(P, 3, m4 + math.pi),
+                 _joint(P, 4, f5), _joint(P, 5, m6 + math.pi * s6), arm_inside, unreach,
+                 singular)
 
 
 @numba.njit(cache=True, inline="always")
@@ -304,18 +299,21 @@ def _rw(v: float, lo: float, hi: float) -> tuple[float, bool]:
 
 
 @numba.njit(cache=True, inline="always")
-def _put(P: np.ndarray, arm: np.ndarray, wrist: np.ndarray, q: np.ndarray, w: np.ndarray,
-         i: int, k: int, arm_inside: bool, unreach: bool, singular: bool) -> None:
-    """Configuration k of target i: the arm's joints (wrapped and in range already), the
-    wrist's joints wrapped and in range, and its warning."""
-    inside = arm_inside
-    for j in range(3):
-        q[i, k, j] = arm[j]
-    for j in range(3, 6):
-        val, ok = _rw(wrap1(wrist[j]), P[P_LO + j], P[P_HI + j])
-        q[i, k, j] = val
-        inside = inside & ok
-    w[i, k] = rank(unreach, inside, singular)
+def _put(P: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int, a0: float, a1: float,
+         a2: float, v3: float, v4: float, v5: float, arm_inside: bool, unreach: bool,
+         singular: bool) -> None:
+    """Configuration k of target i: the arm's joints a0..a2 (wrapped and in range
+    already), the wrist's joints v3..v5 wrapped and in range, and its warning."""
+    q[i, k, 0] = a0
+    q[i, k, 1] = a1
+    q[i, k, 2] = a2
+    j3, ok3 = _rw(wrap1(v3), P[P_LO + 3], P[P_HI + 3])
+    j4, ok4 = _rw(wrap1(v4), P[P_LO + 4], P[P_HI + 4])
+    j5, ok5 = _rw(wrap1(v5), P[P_LO + 5], P[P_HI + 5])
+    q[i, k, 3] = j3
+    q[i, k, 4] = j4
+    q[i, k, 5] = j5
+    w[i, k] = rank(unreach, arm_inside & ok3 & ok4 & ok5, singular)
 
 
 @numba.njit(SOLVER_SIG, cache=True, parallel=True)
