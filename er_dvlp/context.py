@@ -281,8 +281,8 @@ def rob_kin_chk_travel_range(q: ArrayLike) -> tuple[Array, NDArray[np.bool_]]:
         L = r._cache.get("travel-ranges")
         if L is None:
             L = r.cached("travel-ranges", lambda: np.stack([r.lower, r.upper, r.rotary]))
-        q_in, ok = _hk().travel(q, L)
-        return q_in, (np.True_ if ok else np.False_)
+        q_in = np.empty(q.shape[0])  # filled by the kernel (cheaper than its boxing)
+        return q_in, (np.True_ if _hk().travel(q, L, q_in) else np.False_)
     q_in, inside = travel_range_alternative(q, r.lower, r.upper, r.rotary)
     return q_in, np.all(inside, axis=-1)
 

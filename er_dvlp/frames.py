@@ -17,7 +17,7 @@ One input, fast: ``sssa``, ``ssa``, ``sas`` and ``rob_kin_rot`` take a shortcut 
 ``R_mal_R``, ``T_mal_T``, ``mul_invT_T``, ``invT``, ``frame_to_vec_idx``,
 ``vec_idx_to_frame``, ``check_frame`` and ``orthonormalize`` one for a single float64
 frame (or angle vector) through a compiled kernel (``er_dvlp._kernels.helpers``, loaded on
-first use), ~1 us a call where numpy's fixed cost is several; batches take the numpy
+first use), 0.6 - 1.4 us a call where numpy's fixed cost is several; batches take the numpy
 code. The two paths give the same values to rounding.
 """
 
@@ -125,7 +125,8 @@ _helpers = None
 
 
 def _hk():  # type: ignore[no-untyped-def]
-    """The helper kernels (numba), imported on first use."""
+    """The helper kernels (numba), imported on first use. The one-input shortcuts write
+    ``(_helpers or _hk())``: once loaded, a global's truth test instead of a call."""
     global _helpers
     if _helpers is None:
         from ._kernels import load
@@ -133,10 +134,10 @@ def _hk():  # type: ignore[no-untyped-def]
         _helpers = load("helpers")
     return _helpers
 
-
-def _frame1(A: object) -> bool:
-    """True for one float64 4x4 array (the compiled single-frame shortcut)."""
-    return type(A) is np.ndarray and A.dtype == _F64 and A.shape == (4, 4)  # type: ignore[attr-defined]
+# The single-frame shortcuts test ``type(A) is np.ndarray and A.dtype == _F64 and
+# A.shape == (4, 4)`` inline (a helper function's call would cost as much as the test),
+# allocate the result with np.empty and let the kernel fill it: a kernel's returned
+# array costs ~0.4 us of boxing, np.empty ~0.1 us.
 
 
 def rot(axis: int, angle: ArrayLike) -> Array:
@@ -198,22 +199,30 @@ def _rotation_part(R: ArrayLike) -> Array:
 
 def R_mal_R(A: ArrayLike, B: ArrayLike) -> Array:
     """Rotation product ``R_A @ R_B`` as a frame with zero position (EASY-ROB ``R_mal_R``)."""
-    if _frame1(A) and _frame1(B):
-        return _hk().mul_rot(A, B)  # type: ignore[no-any-return]
+    if type(A) is np.ndarray and type(B) is np.ndarray and A.dtype == _F64 \
+            and B.dtype == _F64 and A.shape == (4, 4) and B.shape == (4, 4):
+        out = np.empty((4, 4))
+        (_helpers or _hk()).mul_rot(A, B, out)
+        return out
     return _frame_from(_rotation_part(A) @ _rotation_part(B))
 
 
 def T_mal_T(A: ArrayLike, B: ArrayLike) -> Array:
     """Frame product ``A @ B`` (EASY-ROB ``T_mal_T``)."""
-    if _frame1(A) and _frame1(B):
-        return _hk().mul(A, B)  # type: ignore[no-any-return]
+    if type(A) is np.ndarray and type(B) is np.ndarray and A.dtype == _F64 \
+            and B.dtype == _F64 and A.shape == (4, 4) and B.shape == (4, 4):
+        out = np.empty((4, 4))
+        (_helpers or _hk()).mul(A, B, out)
+        return out
     return _f64(A) @ _f64(B)
 
 
 def invT(T: ArrayLike) -> Array:
     """Inverse of homogeneous frame(s): ``[R^T, -R^T p]``."""
-    if _frame1(T):
-        return _hk().inv(T)  # type: ignore[no-any-return]
+    if type(T) is np.ndarray and T.dtype == _F64 and T.shape == (4, 4):
+        out = np.empty((4, 4))
+        (_helpers or _hk()).inv(T, out)
+        return out
     return _inv_frames(T)
 
 
@@ -226,8 +235,11 @@ def _inv_frames(T: ArrayLike) -> Array:
 
 def mul_invT_T(A: ArrayLike, B: ArrayLike) -> Array:
     """``A^-1 @ B`` without a general inverse (EASY-ROB ``mul_invT_T``)."""
-    if _frame1(A) and _frame1(B):
-        return _hk().mul_inv(A, B)  # type: ignore[no-any-return]
+    if type(A) is np.ndarray and type(B) is np.ndarray and A.dtype == _F64 \
+            and B.dtype == _F64 and A.shape == (4, 4) and B.shape == (4, 4):
+        out = np.empty((4, 4))
+        (_helpers or _hk()).mul_inv(A, B, out)
+        return out
     A = _f64(A)
     B = _f64(B)
     Rt = np.swapaxes(A[..., :3, :3], -1, -2)
@@ -262,7 +274,9 @@ def frame_to_vec_idx(R: ArrayLike, idx: int | EulerOrder) -> Array:
     if type(R) is np.ndarray and R.dtype == _F64 and R.shape in ((4, 4), (3, 3)) \
             and type(idx) in (int, EulerOrder) and 0 <= idx < 12:
         i, j, k = _AXES[idx]
-        return _hk().frame_to_vec(R, i, j, k)  # type: ignore[no-any-return]
+        out = np.empty(3)
+        (_helpers or _hk()).frame_to_vec(R, i, j, k, out)
+        return out
     return _frame_to_vec(R, idx)
 
 
@@ -301,7 +315,9 @@ def vec_idx_to_frame(vec: ArrayLike, idx: int | EulerOrder) -> Array:
     if type(vec) is np.ndarray and vec.dtype == _F64 and vec.shape == (3,) \
             and type(idx) in (int, EulerOrder) and 0 <= idx < 12:
         i, j, k = _AXES[idx]
-        return _hk().vec_to_frame(vec, i, j, k)  # type: ignore[no-any-return]
+        out = np.empty((4, 4))
+        (_helpers or _hk()).vec_to_frame(vec, i, j, k, out)
+        return out
     return _vec_to_frame(vec, idx)
 
 

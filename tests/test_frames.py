@@ -79,9 +79,10 @@ def test_kuka_abc_is_zyx():
 def test_mul_invT_T_and_inverse(A, B):
     np.testing.assert_allclose(er.mul_invT_T(A, B), np.linalg.inv(A) @ B, atol=1e-9)
     np.testing.assert_allclose(er.invT(A) @ A, np.eye(4), atol=1e-9)
-    np.testing.assert_allclose(er.T_mal_T(A, B), A @ B)
+    # to rounding: an entry that is 0 in exact arithmetic is ~1e-16, summed in another order
+    np.testing.assert_allclose(er.T_mal_T(A, B), A @ B, atol=1e-9)
     R = er.R_mal_R(A, B)
-    np.testing.assert_allclose(R[:3, :3], A[:3, :3] @ B[:3, :3])
+    np.testing.assert_allclose(R[:3, :3], A[:3, :3] @ B[:3, :3], atol=1e-15)
     np.testing.assert_array_equal(R[:3, 3], 0.0)
 
 

@@ -84,6 +84,46 @@ def test_single_frame_products_are_the_batch_answers(A, B):
     np.testing.assert_allclose(er.mul_invT_T(A, B), np.linalg.solve(A, B), atol=1e-9)
 
 
+def _skewed(rng, n):
+    """Frames that are no rotations: random 4 x 4 entries, including the last row."""
+    return [rng.normal(size=(4, 4)) * rng.choice([1e-3, 1.0, 1e3]) for _ in range(n)]
+
+
+def test_shortcuts_are_the_numpy_paths_on_frames_that_are_not_orthonormal():
+    """The one-frame kernels use the frame's entries as the numpy paths do (no step
+    assumes R^T = R^-1 or a last row (0, 0, 0, 1) beyond what the C helper does)."""
+    rng = np.random.default_rng(7)
+    F = _skewed(rng, 40)
+
+    def close(one, batch):  # to rounding of the largest entry
+        np.testing.assert_allclose(one, batch, rtol=0, atol=1e-14 * np.abs(batch).max())
+
+    for A, B in zip(F, F[::-1], strict=True):
+        for f in (er.R_mal_R, er.T_mal_T, er.mul_invT_T):
+            close(f(A, B), _batch(f, A, B))
+        close(er.invT(A), _batch(er.invT, A))
+        for order in er.EulerOrder:
+            one = er.frame_to_vec_idx(A, order)
+            np.testing.assert_allclose(one, _batch(lambda x, o=order: er.frame_to_vec_idx(x, o),
+                                                   A), rtol=0, atol=1e-12)
+            v = A[0, :3].copy()
+            np.testing.assert_allclose(er.vec_idx_to_frame(v, order), _batch(
+                lambda x, o=order: er.vec_idx_to_frame(x, o), v), rtol=0, atol=1e-15)
+
+
+def test_the_kernels_write_every_entry_of_their_output():
+    """The shortcuts hand the kernels an np.empty array: each entry must be written."""
+    k = er.frames._hk()
+    A, B = _skewed(np.random.default_rng(8), 2)
+    v = A[0, :3].copy()
+    calls = [(k.mul, (A, B)), (k.mul_rot, (A, B)), (k.inv, (A,)), (k.mul_inv, (A, B)),
+             (k.vec_to_frame, (v, 2, 1, 2)), (k.frame_to_vec, (A, 2, 1, 2))]
+    for f, args in calls:
+        out = np.full(3 if f is k.frame_to_vec else (4, 4), np.nan)
+        f(*args, out)
+        assert np.isfinite(out).all(), f
+
+
 def test_shortcuts_take_views_and_read_only_frames():
     big = np.random.default_rng(1).normal(size=(8, 8))
     A = np.asfortranarray(er.xyzabc_to_frame([1.0, 2.0, 3.0, 0.1, 0.2, 0.3]))
