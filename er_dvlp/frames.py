@@ -383,7 +383,8 @@ def check_frame(T: ArrayLike, name: str = "frame", tol: float = 1e-6) -> Array:
     Refused: a wrong shape, NaN or inf, a last row other than (0, 0, 0, 1), and a
     rotation part whose ``R^T R`` differs from identity by more than ``tol`` or whose
     determinant is not +1 within ``tol`` (in that order of precedence over a batch).
-    One pass of a compiled kernel over the frames, ~1 us for one frame.
+    The host's check of inverse targets (at ``tol`` = 1e-6) is the same compiled code;
+    one pass over the frames, ~0.7 us for one frame.
     """
     if type(T) is np.ndarray and T.dtype == _F64:
         A = T
@@ -417,17 +418,23 @@ def orthonormalize(T: ArrayLike) -> Array:
 
     For a rotation part off by e (``R^T R - I`` of size e), the result is orthonormal to
     rounding and moves each entry by about e/2: what re-orthonormalising a target that
-    :func:`check_frame` accepted (e <= 1e-6) does before it is solved. Newton's iteration
-    ``R <- (R + R^-T) / 2`` in a compiled kernel, 2 or 3 steps there; a rotation part that
-    is not finite, singular or mirrored (det <= 0) raises :class:`FrameError`.
+    :func:`check_frame` accepted (e <= 1e-6) does before it is solved: the host projects
+    with the same compiled code, and passes a rotation already orthonormal to 1e-13 on
+    bit for bit, where this function still iterates. Newton's iteration
+    ``R <- (R + R^-T) / 2``, 2 or 3 steps there; a rotation part that is not finite,
+    singular or mirrored (det <= 0) raises :class:`FrameError`.
     """
     A = T if type(T) is np.ndarray and T.dtype == _F64 else _f64(T)  # type: ignore[union-attr]
     if A.ndim < 2 or A.shape[-2:] != (4, 4):
         raise FrameError(f"orthonormalize: expected shape (..., 4, 4), got {A.shape}")
-    out, bad = _hk().orthonormalize(A[None] if A.ndim == 2 else A.reshape(-1, 4, 4))
+    out = np.empty(A.shape)
+    if A.ndim == 2:
+        bad = (_helpers or _hk()).orthonormalize(A[None], out[None])
+    else:
+        bad = (_helpers or _hk()).orthonormalize(A.reshape(-1, 4, 4), out.reshape(-1, 4, 4))
     if bad >= 0:
         at = f" (first at index {tuple(int(x) for x in np.unravel_index(bad, A.shape[:-2]))})" \
             if A.ndim > 2 else ""
         raise FrameError(f"orthonormalize: a rotation part is not finite, singular or "
                          f"mirrored (det <= 0){at}: no rotation is near it")
-    return out[0] if A.ndim == 2 else out.reshape(A.shape)
+    return out

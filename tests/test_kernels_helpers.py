@@ -263,3 +263,43 @@ def test_importing_and_loading_robots_compiles_nothing():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_the_host_and_the_helpers_check_and_project_frames_alike():
+    """One frame check (accepted or not, the same verdict at the same tolerance) and one
+    projection: what the host passes to a solver is orthonormalize's frame, except a
+    rotation orthonormal to 1e-13, which the host passes on bit for bit."""
+    from er_dvlp._kernels import load
+
+    host = load("host")
+    rng = np.random.default_rng(9)
+    tol = 1e-6
+    for n in range(400):
+        T = er.xyzabc_to_frame(rng.uniform(-3.0, 3.0, 6) * [500, 500, 500, 1, 1, 1])
+        e = [0.0, 1e-14, 1e-9, 4e-7, 1e-6, 3e-6][n % 6]
+        T[:3, :3] += e * rng.normal(size=(3, 3))
+        if n % 5 == 0:
+            T[3, :3] = e * rng.normal(size=3)
+        out = np.full((1, 4, 4), np.nan)
+        accepted = host.check_target(T, tol, out) == 0
+        try:
+            er.check_frame(T, tol=tol)
+            checked = True
+        except er.FrameError:
+            checked = False
+        assert accepted == checked, n
+        if not accepted:
+            continue
+        R = T[:3, :3]
+        if np.abs(R.T @ R - np.eye(3)).max() <= 1e-13:
+            np.testing.assert_array_equal(out[0, :3], T[:3])
+        else:
+            np.testing.assert_array_equal(out[0], orthonormalize(T))
+        np.testing.assert_array_equal(out[0, 3], [0.0, 0.0, 0.0, 1.0])
+        R = out[0, :3, :3]
+        assert np.abs(R.T @ R - np.eye(3)).max() <= 1e-13
+    batch = np.stack([er.xyzabc_to_frame([0, 0, 0, 0.1 * i, 0.2, 0.3]) for i in range(5)])
+    batch[3, 2, 2] = 1.0 + 2e-6
+    assert host.check_targets(batch, tol, np.empty_like(batch)) == 3
+    with pytest.raises(er.FrameError, match=r"index \(3,\)"):
+        er.check_frame(batch, tol=tol)

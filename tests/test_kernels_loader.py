@@ -41,3 +41,13 @@ def test_a_cache_under_numba_cache_dir_counts(tmp_path, monkeypatch):
 def test_every_kernel_module_is_named():
     assert {"helpers", "opw", "scara"} <= set(kernels.names())
     assert not any(n.startswith("_") for n in kernels.names())
+
+
+def test_a_kernel_module_that_imports_another_depends_on_it():
+    """numba's cache of a kernel module only watches its own file: every module of the
+    package it imports (whose functions are compiled into its kernels) is in DEPENDS."""
+    import re
+
+    for path in kernels._HERE.glob("*.py"):
+        used = set(re.findall(r"^from \.(\w+) import", path.read_text(), re.MULTILINE))
+        assert used <= set(kernels.DEPENDS.get(path.stem, ())), path.name

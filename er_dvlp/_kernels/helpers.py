@@ -7,7 +7,8 @@ give the same values (to rounding). Frames are 4 x 4 (columns n, o, a, p), read 
 memory layout. The one-input kernels write into ``out``, a C-ordered array the caller
 allocates (``np.empty``): numba's boxing of a returned array costs more than the
 arithmetic. :func:`check_frames` and :func:`orthonormalize` take batches ``(n, 4, 4)``
-(one frame is a batch of one).
+(one frame is a batch of one); the frame check and the projection onto the nearest
+rotation are the host's (:mod:`er_dvlp._kernels.host`), compiled into these kernels.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ import math
 import numba
 import numpy as np
 from numba import boolean, float64, int64, types, void
+
+from .host import frame_fault, nearest_frame
 
 __all__ = ["check_frames", "frame_to_vec", "inv", "mul", "mul_inv", "mul_rot",
            "orthonormalize", "travel", "vec_to_frame"]
@@ -165,87 +168,34 @@ def vec_to_frame(v: np.ndarray, i: int, j: int, k: int, out: np.ndarray) -> None
 
 @numba.njit(types.UniTuple(int64, 2)(F3, float64), **_OPTS)
 def check_frames(T: np.ndarray, tol: float) -> tuple[int, int]:
-    """``(code, index)`` of the check_frame rules over a batch: code 0 all good, 1 NaN or
-    inf somewhere, 2 a last row other than (0, 0, 0, 1), 3 a rotation part not
-    orthonormal with det +1 within tol (index: the first such frame). Codes are ranked
-    1 > 2 > 3 over the whole batch, as the numpy check raises them."""
-    n = T.shape[0]
-    for f in range(n):
-        for r in range(4):
-            for c in range(4):
-                if not math.isfinite(T[f, r, c]):
-                    return 1, f
-    for f in range(n):
-        if abs(T[f, 3, 0]) > tol or abs(T[f, 3, 1]) > tol or abs(T[f, 3, 2]) > tol \
-                or abs(T[f, 3, 3] - 1.0) > tol:
-            return 2, f
-    for f in range(n):
-        bad = False
-        for a in range(3):
-            for b in range(a, 3):
-                dot = T[f, 0, a] * T[f, 0, b] + T[f, 1, a] * T[f, 1, b] \
-                    + T[f, 2, a] * T[f, 2, b]
-                if abs(dot - (1.0 if a == b else 0.0)) > tol:
-                    bad = True
-        det = (T[f, 0, 0] * (T[f, 1, 1] * T[f, 2, 2] - T[f, 1, 2] * T[f, 2, 1])
-               - T[f, 0, 1] * (T[f, 1, 0] * T[f, 2, 2] - T[f, 1, 2] * T[f, 2, 0])
-               + T[f, 0, 2] * (T[f, 1, 0] * T[f, 2, 1] - T[f, 1, 1] * T[f, 2, 0]))
-        if bad or not abs(det - 1.0) <= tol:
-            return 3, f
-    return 0, -1
+    """``(code, index)`` of the host's frame check (:func:`.host.frame_fault`) over a
+    batch: code 0 all good, 1 NaN or inf somewhere, 2 a last row other than (0, 0, 0, 1),
+    3 a rotation part not orthonormal with det +1 within tol (index: the first such
+    frame). Codes are ranked 1 > 2 > 3 over the whole batch, as the numpy check raised
+    them."""
+    worst = 0
+    first = -1
+    for f in range(T.shape[0]):
+        code = frame_fault(T[f], tol)
+        if code == 1:
+            return 1, f
+        if code != 0 and (worst == 0 or code < worst):
+            worst = code
+            first = f
+    return worst, first
 
 
-@numba.njit(types.Tuple((float64[:, :, ::1], int64))(F3), **_OPTS)
-def orthonormalize(T: np.ndarray) -> tuple[np.ndarray, int]:
-    """The nearest rotation (polar factor) of each frame's 3 x 3 part, position kept,
-    last row (0, 0, 0, 1): Newton's iteration R <- (R + R^-T) / 2, quadratic. Returns
-    the frames and the index of the first frame whose rotation part is not finite,
-    singular or of negative determinant (its rotation NaN), or -1."""
-    n = T.shape[0]
-    out = np.empty((n, 4, 4))
-    R = np.empty((3, 3))
-    first_bad = -1
-    for f in range(n):
-        for r in range(3):
-            for c in range(3):
-                R[r, c] = T[f, r, c]
-        ok = True
-        for _ in range(30):
-            # cofactor matrix = det * R^-T
-            c00 = R[1, 1] * R[2, 2] - R[1, 2] * R[2, 1]
-            c01 = R[1, 2] * R[2, 0] - R[1, 0] * R[2, 2]
-            c02 = R[1, 0] * R[2, 1] - R[1, 1] * R[2, 0]
-            c10 = R[0, 2] * R[2, 1] - R[0, 1] * R[2, 2]
-            c11 = R[0, 0] * R[2, 2] - R[0, 2] * R[2, 0]
-            c12 = R[0, 1] * R[2, 0] - R[0, 0] * R[2, 1]
-            c20 = R[0, 1] * R[1, 2] - R[0, 2] * R[1, 1]
-            c21 = R[0, 2] * R[1, 0] - R[0, 0] * R[1, 2]
-            c22 = R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0]
-            det = R[0, 0] * c00 + R[0, 1] * c01 + R[0, 2] * c02
-            if not (det > 0.0 and math.isfinite(det)):
-                ok = False
-                break
-            h = 0.5 / det
-            C = ((c00, c01, c02), (c10, c11, c12), (c20, c21, c22))
-            change = 0.0
-            for r in range(3):
-                for c in range(3):
-                    new = 0.5 * R[r, c] + h * C[r][c]
-                    change = max(change, abs(new - R[r, c]))
-                    R[r, c] = new
-            if change < 1e-15:
-                break
-        if not ok and first_bad < 0:
-            first_bad = f
-        for r in range(3):
-            for c in range(3):
-                out[f, r, c] = R[r, c] if ok else math.nan
-            out[f, r, 3] = T[f, r, 3]
-        out[f, 3, 0] = 0.0
-        out[f, 3, 1] = 0.0
-        out[f, 3, 2] = 0.0
-        out[f, 3, 3] = 1.0
-    return out, first_bad
+@numba.njit(int64(F3, float64[:, :, ::1]), **_OPTS)
+def orthonormalize(T: np.ndarray, out: np.ndarray) -> int:
+    """``out (n, 4, 4)`` = the frames ``T`` with each rotation part replaced by the nearest
+    rotation (:func:`.host.nearest_frame`, always iterated: orthonormal to rounding), the
+    position kept, the last row (0, 0, 0, 1). Returns -1, or the index of the first frame
+    whose rotation part is not finite, singular or of negative determinant (``out`` is
+    then incomplete)."""
+    for f in range(T.shape[0]):
+        if not nearest_frame(T[f], out[f], -1.0):
+            return f
+    return -1
 
 
 @numba.njit(boolean(F1, F2, float64[::1]), **_OPTS)
