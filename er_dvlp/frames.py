@@ -424,6 +424,10 @@ def orthonormalize(T: ArrayLike) -> Array:
     ``R <- (R + R^-T) / 2``, 2 or 3 steps there; a rotation part that is not finite,
     singular or mirrored (det <= 0) raises :class:`FrameError`.
     """
+    if type(T) is np.ndarray and T.dtype == _F64 and T.shape == (4, 4):  # one frame
+        one = np.empty((1, 4, 4))
+        if (_helpers or _hk()).orthonormalize(T[None], one) < 0:
+            return one[0]  # type: ignore[no-any-return]
     A = T if type(T) is np.ndarray and T.dtype == _F64 else _f64(T)  # type: ignore[union-attr]
     if A.ndim < 2 or A.shape[-2:] != (4, 4):
         raise FrameError(f"orthonormalize: expected shape (..., 4, 4), got {A.shape}")
