@@ -204,5 +204,7 @@ def frames_jacobian(chain, q, frames, jacobian):
         _put(F, tip[k])
         if jacobian:
             _to_jacobian(chain, F, Jk)
-            J[k, :, :] = Jk
+            for r in range(6):  # element by element: a slice copy compiles a shape check
+                for i in range(n):
+                    J[k, r, i] = Jk[r, i]
     return tip, before, J
