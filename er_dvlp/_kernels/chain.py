@@ -37,15 +37,19 @@ _F2 = types.Array(types.float64, 2, "C")
 _F3 = types.Array(types.float64, 3, "C")
 _F4 = types.Array(types.float64, 4, "C")
 
+#: Helpers called only from compiled code: no Python or C-callable wrapper to compile
+#: (each cost ~0.1 s of a cold start); compiled for the types they are called with.
+_inner = nb.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 
-@nb.njit(cache=True)
+
+@_inner
 def _start(chain, F):
     for r in range(3):
         for c in range(4):
             F[r, c] = chain[0, 4 * r + c]
 
 
-@nb.njit(cache=True)
+@_inner
 def _step(chain, i, m, F):
     """F (3x4) <- F @ Motion_i(m) @ Post_i, in place (chain entries read directly: a row
     view would cost a reference count per call)."""
@@ -77,12 +81,12 @@ def _step(chain, i, m, F):
             F[r, 3] += f0 * chain[j, 3] + f1 * chain[j, 7] + f2 * chain[j, 11]
 
 
-@nb.njit(cache=True)
+@_inner
 def _motion(chain, i, qi):
     return chain[1 + i, 14] * qi - chain[1 + i, 15] + chain[1 + i, 16]
 
 
-@nb.njit(cache=True)
+@_inner
 def walk(chain, q, F):
     """F (3x4) <- the TIP frame of joint values q (dofs,). Returns False (F undefined)
     if q has an entry that is not finite."""
@@ -95,7 +99,7 @@ def walk(chain, q, F):
     return True
 
 
-@nb.njit(cache=True)
+@_inner
 def walk_jacobian(chain, q, F, J):
     """F (3x4) <- TIP frame, J (6, dofs) <- geometric Jacobian of q (dofs,) in base
     coordinates (rows vx vy vz [mm per unit], wx wy wz [rad per unit], joint direction
@@ -115,7 +119,7 @@ def walk_jacobian(chain, q, F, J):
     return True
 
 
-@nb.njit(cache=True)
+@_inner
 def _to_jacobian(chain, F, J):
     """Columns (w; o) -> (w x (p - o); w) for rotary, (w; 0) for linear, times direction."""
     for i in range(chain.shape[0] - 1):
@@ -140,7 +144,7 @@ def _to_jacobian(chain, F, J):
             J[5, i] = 0.0
 
 
-@nb.njit(cache=True)
+@_inner
 def _put(F, out):
     for r in range(3):
         for c in range(4):
