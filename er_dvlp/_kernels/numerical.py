@@ -18,6 +18,12 @@ Targets run one after another on one core: ``prange`` was measured on the 2-core
 (16.9 s instead of 10.3 s CPU to compile cold, no batch gain while other jobs load the
 cores, and a single target 7x slower for the thread wake-up), so it is not used.
 
+Compile time (a fresh install compiles this module on its first ``ik --kin 14``): every
+compiled function that calls others is optimised and emitted again with all it calls,
+so the per-target loop body is ``solve`` itself (no function per target), the weights
+have one array type (one ``_lm``), and the helpers have no Python wrappers: about 5 s
+CPU instead of 12 s, the same machine code speed.
+
 numba's cache does not see edits of the chain helpers this module calls; the loader
 (``er_dvlp._kernels.DEPENDS``) drops this module's cache when chain.py is newer.
 """
@@ -39,6 +45,10 @@ _RO2 = types.Array(types.float64, 2, "C", readonly=True)
 _RO3 = types.Array(types.float64, 3, "C", readonly=True)
 _F2 = types.Array(types.float64, 2, "C")
 
+#: Helpers called only from compiled code: no Python or C-callable wrapper to compile
+#: (each cost ~0.1 s of a cold start); compiled for the types they are called with.
+_inner = nb.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
 _GOLD = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
@@ -53,7 +63,7 @@ _PROGRESS = 0.5
 _HAIR = 0.1  # a start clipped by at most this [rad or mm] is iterated again on the limit
 
 
-@nb.njit(cache=True)
+@_inner
 def _mix(z):
     """splitmix64's finaliser (uint64 in, uint64 out)."""
     z = (z ^ (z >> _S30)) * _M1
@@ -61,7 +71,7 @@ def _mix(z):
     return z ^ (z >> _S31)
 
 
-@nb.njit(cache=True)
+@_inner
 def _seed_state(seed, T, st):
     """st[0] <- a stream state from ``seed`` and the 16 float64 bit patterns of T."""
     buf = np.empty(1)
@@ -74,14 +84,14 @@ def _seed_state(seed, T, st):
     st[0] = h
 
 
-@nb.njit(cache=True)
+@_inner
 def _uniform(st):
     """The next uniform double in [0, 1) of the stream st."""
     st[0] = st[0] + _GOLD
     return float(_mix(st[0]) >> _S11) * (1.0 / 9007199254740992.0)
 
 
-@nb.njit(cache=True)
+@_inner
 def _rot_error(T, F, e, E):
     """e[3:6] <- rotation vector w with ``R_T = exp([w]) R_F`` (base frame)."""
     for i in range(3):
@@ -122,7 +132,7 @@ def _rot_error(T, F, e, E):
     e[5] = v2 * scale
 
 
-@nb.njit(cache=True)
+@_inner
 def _error(chain, T, q, F, J, e, E, jac):
     """e (6) <- pose error (target - current: position [mm], rotation vector [rad]) and,
     if ``jac``, J (6, dofs) <- the Jacobian at q. False if q is not finite."""
@@ -135,7 +145,7 @@ def _error(chain, T, q, F, J, e, E, jac):
     return True
 
 
-@nb.njit(cache=True)
+@_inner
 def _residuals(e, mask):
     """Masked position [mm] and rotation [rad] residual norms of a pose error."""
     rt = 0.0
@@ -146,7 +156,7 @@ def _residuals(e, mask):
     return math.sqrt(rt), math.sqrt(rr)
 
 
-@nb.njit(cache=True)
+@_inner
 def _wnorm2(e, scale):
     s = 0.0
     for r in range(6):
@@ -154,7 +164,7 @@ def _wnorm2(e, scale):
     return s
 
 
-@nb.njit(cache=True)
+@_inner
 def _cholesky_solve(H, g, x):
     """x <- H^-1 g for symmetric positive definite H (overwritten by its factor).
     False if H is not positive definite (numerically)."""
@@ -185,7 +195,7 @@ def _cholesky_solve(H, g, x):
     return True
 
 
-@nb.njit(cache=True)
+@_inner
 def _lm(chain, T, q, w, scale, mask, tol_t, tol_r, iters, ws):
     """Levenberg-Marquardt from q (updated in place) with joint weights w. Returns the
     number of iterations taken (a stalled start counts its last rejected step)."""
@@ -254,7 +264,7 @@ def _lm(chain, T, q, w, scale, mask, tol_t, tol_r, iters, ws):
     return it
 
 
-@nb.njit(cache=True)
+@_inner
 def _in_range(q, lo, hi, chain, movable):
     """The +-360 deg alternative inside the travel range (rotary joints with a finite
     lower limit), then, for joints that move, clipped onto the limits. In place; returns
@@ -280,82 +290,12 @@ def _in_range(q, lo, hi, chain, movable):
     return clip
 
 
-@nb.njit(cache=True)
+@_inner
 def _judge(chain, T, q, mask, F, J, e, E):
     """Masked residuals [mm, rad] of q by the forward kinematics (inf if q not finite)."""
     if not _error(chain, T, q, F, J, e, E, False):
         return math.inf, math.inf
     return _residuals(e, mask)
-
-
-@nb.njit(cache=True)
-def _solve_one(chain, T, q0, w, mask, lo, hi, tol_t, tol_r, size, iters, restarts, seed,
-               q_best, ws):
-    """One target: q_best (dofs,) <- the answer; returns (converged, iterations,
-    residual mm, residual rad)."""
-    F, J, e, E = ws[0], ws[2], ws[4], ws[6]
-    n = q0.shape[0]
-    scale = np.empty(6)
-    for r in range(3):
-        scale[r] = mask[r]
-        scale[3 + r] = mask[3 + r] * size
-    movable = np.empty(n, dtype=np.bool_)
-    box_lo = np.empty(n)
-    box_hi = np.empty(n)
-    w2 = np.empty(n)
-    any_movable = False
-    for j in range(n):
-        movable[j] = w[j] > 0.0
-        any_movable = any_movable or movable[j]
-        rot = chain[1 + j, 13] != 0.0
-        box_lo[j] = lo[j] if math.isfinite(lo[j]) else (-math.pi if rot else q0[j] - 500.0)
-        box_hi[j] = hi[j] if math.isfinite(hi[j]) else (math.pi if rot else q0[j] + 500.0)
-    st = np.empty(1, dtype=np.uint64)
-    _seed_state(seed, T, st)
-    q = np.empty(n)
-    best_t = math.inf
-    best_r = math.inf
-    total = 0
-    for j in range(n):
-        q_best[j] = q0[j]
-    for start in range(restarts + 1):
-        for j in range(n):
-            if start == 0 or not movable[j]:
-                q[j] = q0[j]
-            else:
-                q[j] = box_lo[j] + (box_hi[j] - box_lo[j]) * _uniform(st)
-        it = _lm(chain, T, q, w, scale, mask, tol_t, tol_r, iters, ws)
-        clip = _in_range(q, lo, hi, chain, movable)
-        rt, rr = _judge(chain, T, q, mask, F, J, e, E)
-        conv = rt <= tol_t and rr <= tol_r
-        if not conv and clip <= _HAIR:
-            # on a limit: the free iteration may end a hair beyond it and the clip moved
-            # it off target; iterate once more with those joints held there
-            held = False
-            for j in range(n):
-                at = movable[j] and (abs(q[j] - lo[j]) < 1e-9 or abs(q[j] - hi[j]) < 1e-9)
-                w2[j] = 0.0 if at else w[j]
-                held = held or at
-            if held:
-                it += _lm(chain, T, q, w2, scale, mask, tol_t, tol_r, iters, ws)
-                _in_range(q, lo, hi, chain, movable)
-                rt, rr = _judge(chain, T, q, mask, F, J, e, E)
-                conv = rt <= tol_t and rr <= tol_r
-        total += it
-        if conv or rt + rr * size < best_t + best_r * size:
-            best_t = rt
-            best_r = rr
-            for j in range(n):
-                q_best[j] = q[j]
-        if conv:
-            break
-    # the final word comes from the forward kinematics of the joints returned
-    rt, rr = _judge(chain, T, q_best, mask, F, J, e, E)
-    inside = True
-    for j in range(n):
-        inside = inside and q_best[j] >= lo[j] - RANGE_EPS and q_best[j] <= hi[j] + RANGE_EPS
-    ok = rt <= tol_t and rr <= tol_r and (inside or not any_movable)
-    return ok, total, rt, rr
 
 
 @nb.njit(types.Tuple((_F2, _F2))(_RO2, _RO3, _RO2, _RO1), cache=True)
@@ -367,7 +307,7 @@ def solve(chain, T, q0, params):
     and per target ``(converged 1/0, iterations, residual mm, residual rad)`` ``(N, 4)``."""
     N = T.shape[0]
     n = q0.shape[1]
-    w = params[:n]
+    w = params[:n].copy()  # writable, as the held weights: one type, one _lm to compile
     lo = params[n:2 * n]
     hi = params[2 * n:3 * n]
     mask = params[3 * n:3 * n + 6]
@@ -383,9 +323,73 @@ def solve(chain, T, q0, params):
     ws = (np.empty((3, 4)), np.empty((3, 4)), np.empty((6, n)), np.empty((6, n)),
           np.empty(6), np.empty(6), np.empty((3, 3)), np.empty((n, n)), np.empty(n),
           np.empty(n), np.empty(n))
+    F, J, e, E = ws[0], ws[2], ws[4], ws[6]
+    scale = np.empty(6)
+    for r in range(3):
+        scale[r] = mask[r]
+        scale[3 + r] = mask[3 + r] * size
+    movable = np.empty(n, dtype=np.bool_)
+    any_movable = False
+    for j in range(n):
+        movable[j] = w[j] > 0.0
+        any_movable = any_movable or movable[j]
+    box_lo = np.empty(n)
+    box_hi = np.empty(n)
+    w2 = np.empty(n)
+    st = np.empty(1, dtype=np.uint64)
+    q = np.empty(n)
     for k in range(N):
-        ok, total, rt, rr = _solve_one(chain, T[k], q0[k], w, mask, lo, hi, tol_t, tol_r,
-                                       size, iters, restarts, seed, q_out[k], ws)
+        Tk = T[k]
+        q0k = q0[k]
+        q_best = q_out[k]
+        for j in range(n):
+            rot = chain[1 + j, 13] != 0.0
+            box_lo[j] = lo[j] if math.isfinite(lo[j]) else (-math.pi if rot else q0k[j] - 500.0)
+            box_hi[j] = hi[j] if math.isfinite(hi[j]) else (math.pi if rot else q0k[j] + 500.0)
+        _seed_state(seed, Tk, st)
+        best_t = math.inf
+        best_r = math.inf
+        total = 0
+        for j in range(n):
+            q_best[j] = q0k[j]
+        for start in range(restarts + 1):
+            for j in range(n):
+                if start == 0 or not movable[j]:
+                    q[j] = q0k[j]
+                else:
+                    q[j] = box_lo[j] + (box_hi[j] - box_lo[j]) * _uniform(st)
+            it = _lm(chain, Tk, q, w, scale, mask, tol_t, tol_r, iters, ws)
+            clip = _in_range(q, lo, hi, chain, movable)
+            rt, rr = _judge(chain, Tk, q, mask, F, J, e, E)
+            conv = rt <= tol_t and rr <= tol_r
+            if not conv and clip <= _HAIR:
+                # on a limit: the free iteration may end a hair beyond it and the clip
+                # moved it off target; iterate once more with those joints held there
+                held = False
+                for j in range(n):
+                    at = movable[j] and (abs(q[j] - lo[j]) < 1e-9 or abs(q[j] - hi[j]) < 1e-9)
+                    w2[j] = 0.0 if at else w[j]
+                    held = held or at
+                if held:
+                    it += _lm(chain, Tk, q, w2, scale, mask, tol_t, tol_r, iters, ws)
+                    _in_range(q, lo, hi, chain, movable)
+                    rt, rr = _judge(chain, Tk, q, mask, F, J, e, E)
+                    conv = rt <= tol_t and rr <= tol_r
+            total += it
+            if conv or rt + rr * size < best_t + best_r * size:
+                best_t = rt
+                best_r = rr
+                for j in range(n):
+                    q_best[j] = q[j]
+            if conv:
+                break
+        # the final word comes from the forward kinematics of the joints returned
+        rt, rr = _judge(chain, Tk, q_best, mask, F, J, e, E)
+        inside = True
+        for j in range(n):
+            inside = (inside and q_best[j] >= lo[j] - RANGE_EPS
+                      and q_best[j] <= hi[j] + RANGE_EPS)
+        ok = rt <= tol_t and rr <= tol_r and (inside or not any_movable)
         stats[k, 0] = 1.0 if ok else 0.0
         stats[k, 1] = total
         stats[k, 2] = rt
