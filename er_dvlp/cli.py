@@ -327,7 +327,10 @@ def cmd_tutorial(args: argparse.Namespace) -> int:
 
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command; if ``command`` (the one about to run) is one of this
+    module's own, without the commands of :data:`COMMAND_MODULES` (importing those costs
+    a start-up its share: ``check`` imports hypothesis, ``reach`` matplotlib's helpers)."""
     from . import _cli_pictures
 
     p = OneLineParser(
@@ -405,6 +408,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--force", action="store_true", help="overwrite an existing file")
     s.set_defaults(func=cmd_new_plugin)
 
+    if command is not None and command in sub.choices:
+        return p
     for mod in COMMAND_MODULES:  # commands that live next to their subject
         importlib.import_module(mod).add_commands(sub)
     return p
@@ -413,7 +418,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one command; returns the exit code (0 ok, 1 a defect found, 2 bad input,
     130 interrupted). Never raises, never prints a traceback."""
-    return run_guarded(build_parser, argv)
+    args = list(sys.argv[1:] if argv is None else argv)
+    return run_guarded(lambda: build_parser(args[0] if args else None), args)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -99,3 +99,20 @@ def test_ik_prints_messages_and_round_trip_error(capsys):
     out = capsys.readouterr().out
     assert "20 - Palletizer" in out and out.count(" OK ") == 2
     assert "e-1" in out  # round-trip errors of ~1e-13 mm
+
+
+def test_a_command_of_cli_itself_imports_no_command_module():
+    """ik, fk, robots ... skip the command modules (check imports hypothesis, reach its
+    map helpers: a start-up's share); --help and an unknown command still list them."""
+    code = ("import sys\nfrom er_dvlp.cli import COMMAND_MODULES, main\n"
+            "main(['robots'])\n"
+            "print([m for m in (*COMMAND_MODULES, 'er_dvlp.testing', 'hypothesis')"
+            " if m in sys.modules])\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, env={"PATH": "", "ER_DVLP_NO_ENTRY_POINTS": "1"})
+    assert out.stdout.strip().splitlines()[-1] == "[]"
+    listing = run("--help").stdout
+    for command in ("check", "reach", "convert", "ik"):
+        assert f"    {command} " in listing
+    wrong = run("ikk", "kr125_dh")
+    assert wrong.returncode == 2 and "check" in wrong.stderr
