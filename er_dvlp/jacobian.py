@@ -4,8 +4,8 @@
 value) and wx wy wz (angular velocity, rad per unit), all in base coordinates. For
 joint i with unit axis w_i through o_i (base coordinates, before its motion):
 rotary ``[w_i x (p_tip - o_i); w_i]``, prismatic ``[w_i; 0]``, times the joint
-direction because ``theta = direction * q - offset``. The Jacobian comes from the same
-compiled chain kernel as the forward kinematics (er_dvlp/_kernels/chain.py).
+direction because ``theta = direction * q - offset``. The Jacobian comes from the compiled
+chain kernels of the forward kinematics (er_dvlp/_kernels/chain.py, jacobian.py).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def geometric_jacobian(robot: Robot, q: ArrayLike) -> Array:
 
 def forward_and_jacobian(robot: Robot, q: ArrayLike) -> tuple[Array, Array]:
     """TIP frames ``(..., 4, 4)`` and Jacobians ``(..., 6, dofs)`` from one chain run
-    (the compiled chain kernel; NaN for a joint vector with an inf or NaN entry)."""
+    (the compiled chain kernels; NaN for a joint vector with an inf or NaN entry)."""
     tip, _, J = robot._kernel(q, False, True)  # type: ignore[attr-defined]
     return tip, J
 

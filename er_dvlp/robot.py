@@ -12,8 +12,8 @@ constant frame, the identity for today's descriptions), then joint i contributes
 ``Motion_i(m_i) @ Post_i`` with ``m_i = theta_i + bias_i``, where ``Motion_i`` is a
 rotation or translation about x, y or z and ``Post_i`` is constant; ``pre`` is
 :func:`_pre_frame` (identity except for ``mdh`` and ``chain``). The forward
-kinematics, link frames and Jacobian run in one compiled kernel on these arrays
-(er_dvlp/_kernels/chain.py, numba imported on first use).
+kinematics, link frames and Jacobian run in compiled kernels on these arrays
+(er_dvlp/_kernels/chain.py and jacobian.py, numba imported on first use).
 """
 
 from __future__ import annotations
@@ -252,10 +252,9 @@ class Robot:
         a = self._check_q(q)
         batch = a.shape[:-1]
         Q = np.ascontiguousarray(a.reshape(-1, self.dofs))
-        ch = load("chain")
         if not frames and not jacobian:
-            return ch.forward(self._packed, Q).reshape(*batch, 4, 4), None, None  # type: ignore[attr-defined]
-        tip, before, J = ch.frames_jacobian(self._packed, Q, frames, jacobian)  # type: ignore[attr-defined]
+            return load("chain").forward(self._packed, Q).reshape(*batch, 4, 4), None, None  # type: ignore[attr-defined]
+        tip, before, J = load("jacobian").frames_jacobian(self._packed, Q, frames, jacobian)  # type: ignore[attr-defined]
         n = self.dofs
         return (tip.reshape(*batch, 4, 4),
                 before.reshape(*batch, n, 4, 4) if frames else None,

@@ -41,3 +41,15 @@ def test_a_cache_under_numba_cache_dir_counts(tmp_path, monkeypatch):
 def test_every_kernel_module_is_named():
     assert {"helpers", "opw", "scara"} <= set(kernels.names())
     assert not any(n.startswith("_") for n in kernels.names())
+
+
+def test_depends_names_every_kernel_module_a_kernel_imports_from():
+    """numba's cache only watches a kernel's own file: a cross-module import must be in
+    DEPENDS so that an edit of the other file drops the cache."""
+    import re
+
+    for name in kernels.names():
+        text = (kernels._HERE / f"{name}.py").read_text(encoding="utf-8")
+        used = set(re.findall(r"^\s*from \.(\w+) import", text, flags=re.M))
+        assert used <= set(kernels.DEPENDS.get(name, ())), name
+    assert {"chain", "jacobian", "numerical", "host"} <= set(kernels.names())

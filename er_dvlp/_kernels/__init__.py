@@ -29,7 +29,7 @@ _loaded: dict[str, ModuleType] = {}
 #: numba checks a cached function only against its own source file, so :func:`load`
 #: drops a module's cache when one of these files is newer than it.
 DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar",), "scara": ("_scalar",),
-                                       "numerical": ("chain",)}
+                                       "numerical": ("chain",), "jacobian": ("chain",)}
 
 
 def _cache_roots() -> list[Path]:

@@ -16,9 +16,10 @@ out as ``(N, 4, 4)`` float64 with columns n, o, a, p. A joint vector with any in
 entry gives all-NaN outputs for that vector (its frames and its Jacobian), no exception
 and no warning.
 
-Entry points (explicit signatures, ``cache=True``): :func:`forward` (TIP frames) and
-:func:`frames_jacobian` (TIP frames plus, on request, the frame before each motion and the
-geometric Jacobian). The per-pose helpers :func:`walk` and :func:`walk_jacobian` are
+Entry point (explicit signature, ``cache=True``): :func:`forward` (TIP frames); the frame
+before each motion and the geometric Jacobian are ``_kernels/jacobian.py``'s
+(``frames_jacobian``, on these helpers: a command that needs neither does not compile
+it). The per-pose helpers :func:`walk` and :func:`walk_jacobian` are
 shared with the numerical solver's kernel (``_kernels/numerical.py``).
 """
 
@@ -30,12 +31,11 @@ import numba as nb
 import numpy as np
 from numba import types
 
-__all__ = ["forward", "frames_jacobian", "walk", "walk_jacobian"]
+__all__ = ["forward", "walk", "walk_jacobian"]
 
 _RO2 = types.Array(types.float64, 2, "C", readonly=True)
 _F2 = types.Array(types.float64, 2, "C")
 _F3 = types.Array(types.float64, 3, "C")
-_F4 = types.Array(types.float64, 4, "C")
 
 #: Helpers called only from compiled code: no Python or C-callable wrapper to compile
 #: (each cost ~0.1 s of a cold start); compiled for the types they are called with.
@@ -168,47 +168,3 @@ def forward(chain, q):
         else:
             out[k, :, :] = np.nan
     return out
-
-
-@nb.njit(types.Tuple((_F3, _F4, _F3))(_RO2, _RO2, types.boolean, types.boolean), cache=True)
-def frames_jacobian(chain, q, frames, jacobian):
-    """TIP frames ``(N, 4, 4)``; if ``frames``, the frame before each motion ``(N, dofs,
-    4, 4)`` (else ``(0, dofs, 4, 4)``); if ``jacobian``, the geometric Jacobian ``(N, 6,
-    dofs)`` (else ``(0, 6, dofs)``). All-NaN for a vector that is not finite."""
-    N = q.shape[0]
-    n = chain.shape[0] - 1
-    tip = np.empty((N, 4, 4))
-    before = np.empty((N if frames else 0, n, 4, 4))
-    J = np.empty((N if jacobian else 0, 6, n))
-    F = np.empty((3, 4))
-    Jk = np.empty((6, n))
-    for k in range(N):
-        qk = q[k]
-        _start(chain, F)
-        ok = True
-        for i in range(n):
-            qi = qk[i]
-            if not math.isfinite(qi):
-                ok = False
-                break
-            if frames:
-                _put(F, before[k, i])
-            ax = int(chain[1 + i, 12])
-            for r in range(3):
-                Jk[r, i] = F[r, ax]
-                Jk[3 + r, i] = F[r, 3]
-            _step(chain, i, _motion(chain, i, qi), F)
-        if not ok:
-            tip[k, :, :] = np.nan
-            if frames:
-                before[k, :, :, :] = np.nan
-            if jacobian:
-                J[k, :, :] = np.nan
-            continue
-        _put(F, tip[k])
-        if jacobian:
-            _to_jacobian(chain, F, Jk)
-            for r in range(6):  # element by element: a slice copy compiles a shape check
-                for i in range(n):
-                    J[k, r, i] = Jk[r, i]
-    return tip, before, J
