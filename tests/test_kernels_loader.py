@@ -43,11 +43,13 @@ def test_every_kernel_module_is_named():
     assert not any(n.startswith("_") for n in kernels.names())
 
 
-def test_a_kernel_module_that_imports_another_depends_on_it():
-    """numba's cache of a kernel module only watches its own file: every module of the
-    package it imports (whose functions are compiled into its kernels) is in DEPENDS."""
+def test_depends_names_every_kernel_module_a_kernel_imports_from():
+    """numba's cache only watches a kernel's own file: a cross-module import must be in
+    DEPENDS so that an edit of the other file drops the cache."""
     import re
 
     for path in kernels._HERE.glob("*.py"):
-        used = set(re.findall(r"^from \.(\w+) import", path.read_text(), re.MULTILINE))
+        text = path.read_text(encoding="utf-8")
+        used = set(re.findall(r"^\s*from \.(\w+) import", text, flags=re.M))
         assert used <= set(kernels.DEPENDS.get(path.stem, ())), path.name
+    assert {"chain", "jacobian", "numerical", "host"} <= set(kernels.names())
