@@ -1,6 +1,7 @@
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -17,3 +18,10 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 @pytest.fixture
 def robots_dir() -> Path:
     return ROBOTS
+
+
+def stderr_lines(err: str) -> list[str]:
+    """The lines of standard error but the one-time notes of kernel compilation (a test
+    run that compiles the kernels first prints them wherever they are loaded)."""
+    return [x for x in err.strip().splitlines()
+            if not re.match(r"er-dvlp: (compiling kernels, once|kernels \w+ compiled in)", x)]

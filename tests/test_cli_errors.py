@@ -4,10 +4,10 @@ Ctrl-C is "interrupted" and 130; a bug of er_dvlp is still one message."""
 from __future__ import annotations
 
 import json
-import re
 import warnings
 
 import pytest
+from conftest import stderr_lines
 
 from er_dvlp import cli
 from er_dvlp._cli_guard import clean_message
@@ -17,10 +17,7 @@ POSE = ["1500", "300", "1600", "20", "60", "10"]
 Q6 = ["0", "-20", "30", "0", "45", "0"]
 
 
-def messages(err: str) -> list[str]:
-    """The lines of standard error but the one-time notes of kernel compilation."""
-    return [x for x in err.strip().splitlines()
-            if not re.match(r"er-dvlp: (compiling kernels, once|kernels \w+ compiled in)", x)]
+messages = stderr_lines
 
 
 def one_error(capsys, code: int, argv: list[str]) -> str:

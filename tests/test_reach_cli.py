@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import ROBOTS
+from conftest import ROBOTS, stderr_lines
 
 from er_dvlp import reach
 from er_dvlp.cli import main
@@ -33,7 +33,7 @@ def test_reach_show_draws_a_slice_and_prints_the_summary(tmp_path, capsys):
     assert main(["reach", "sr6_dh", "--box", "-600", "600", "-600", "600", "0", "600",
                  "--step", "100", "--orientations", "fixed:0,0,0", "--kin", "19", "-o",
                  str(out), "--quiet"]) == 0
-    assert capsys.readouterr().err == ""
+    assert stderr_lines(capsys.readouterr().err) == []
     png = tmp_path / "slice.png"
     assert main(["reach-show", str(out), "--slice", "z=520", "-o", str(png)]) == 0
     printed = capsys.readouterr().out
