@@ -147,11 +147,17 @@ def bench_opw() -> None:
         label = "all threads" if threads is None else "1 thread"
         row(f"batch of 200k, {label}, poses/s", f"{rate / 1e6:.2f} M",
             f">= {target / 1e6:.1f} M", "yes" if rate >= target else "no")
+    K, P = opw.kernel_of(r)
+    q, w = np.empty((n, 8, 6)), np.empty((n, 8), dtype=np.int64)
+    before = _threads(1)
+    t = timed(lambda: K.solve(T, P, q, w), repeat=5)
+    _threads(before)
+    row("the kernel alone, 1 thread, into arrays given (no 90 MB result to allocate), "
+        "poses/s", f"{n / t / 1e6:.2f} M")
     t_host = timed(lambda: h.inverse(T, number=17), repeat=3)
     row("host.inverse batch of 200k, poses/s", f"{n / t_host / 1e6:.2f} M")
     t1 = timed(lambda: h.inverse(T[0], number=17), number=2000)
     row("single host.inverse", f"{t1 * 1e6:.1f} us", "<= 5 us", "yes" if t1 <= 5e-6 else "no")
-    K, P = opw.kernel_of(r)
     T1, q1, w1 = T[:1].copy(), np.empty((1, 8, 6)), np.empty((1, 8), dtype=np.int64)
     tk = timed(lambda: K.solve(T1, P, q1, w1), number=5000)
     row("the kernel on one target (what the host calls)", f"{tk * 1e6:.2f} us")
@@ -271,7 +277,7 @@ def bench_start() -> None:
     row("er-dvlp robots (solves nothing: no numba)", f"{t:.2f} s")
     with tempfile.TemporaryDirectory() as tmp:  # an empty numba cache: a fresh install
         env = {**os.environ, "NUMBA_CACHE_DIR": tmp}
-        for what, args in (("ik --kin 17 on the KR 125/2 (kernels chain, host, opw)", ik),
+        for what, args in (("ik --kin 17 on the KR 125/2 (kernels chain, host, jacobian, opw)", ik),
                            ("ik --kin 19 on the SR6 (scara; the others cached)", sc),
                            ("ik on the KR 125/2, its plugin (chain, host, helpers)", plug),
                            ("ik --kin 14 on the KR 125/2 (chain, host, numerical)", num)):
