@@ -10,6 +10,7 @@ Units: mm; frames as everywhere (4x4, columns n o a p), in robot base coordinate
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -33,6 +34,7 @@ __all__ = [
     "load_mesh",
     "mesh_distance",
     "nearest_face",
+    "split_offset",
 ]
 
 Array = NDArray[np.float64]
@@ -44,7 +46,11 @@ class BodyError(ErDvlpError, ValueError):
 
 @dataclass(frozen=True)
 class Body:
-    """One body: ``mesh`` path, ``axis`` (0 = foot), ``offset`` 4x4 in the axis frame."""
+    """One body: ``mesh`` path, ``axis`` (0 = foot), ``offset`` 4x4 in the axis frame.
+
+    ``offset`` places the mesh's coordinates in the axis frame; its rotation columns may
+    carry a scale per mesh axis (a mesh in m scaled to mm: 1000), see
+    :func:`split_offset`."""
 
     name: str
     mesh: Path
@@ -314,6 +320,18 @@ def mesh_distance(tri_a: ArrayLike, tri_b: ArrayLike) -> float:
     return float(min(best, dist.min()))
 
 
+def split_offset(offset: ArrayLike) -> tuple[Array, Array]:
+    """A body's ``offset`` as ``(placement, scale)``: the rigid frame (4x4) and the scale
+    of each mesh axis (3,), with ``offset = placement @ diag(scale, 1)`` (the mesh scaled
+    in its own coordinates first, as URDF's ``<mesh scale>`` and ``[[bodies]] scale``
+    say)."""
+    off = np.asarray(offset, dtype=np.float64)
+    scale = np.linalg.norm(off[:3, :3], axis=0)
+    placement = off.copy()
+    placement[:3, :3] = off[:3, :3] / scale
+    return placement, scale
+
+
 def parse_bodies(path: Path | str, raw: object, dofs: int) -> tuple[Body, ...]:
     """The ``[[bodies]]`` tables of a robot file (used by the loader)."""
     from ._robot_file import _Reader
@@ -325,7 +343,7 @@ def parse_bodies(path: Path | str, raw: object, dofs: int) -> tuple[Body, ...]:
     out = []
     for i, table in enumerate(raw):
         r = _Reader(path, f"bodies[{i}]", table)
-        r.only(("name", "mesh", "axis", "xyz", "abc", "color"))
+        r.only(("name", "mesh", "axis", "xyz", "abc", "scale", "color"))
         mesh = (root / r.string("mesh")).resolve()
         if not mesh.is_file():
             raise r.err("mesh", f"mesh file {mesh} does not exist")
@@ -335,9 +353,25 @@ def parse_bodies(path: Path | str, raw: object, dofs: int) -> tuple[Body, ...]:
         xyz = r.vector("xyz", 3, (0.0, 0.0, 0.0))
         abc = r.vector("abc", 3, (0.0, 0.0, 0.0))
         offset = xyzabc_to_frame(np.array([*xyz, *(np.array(abc) * RAD)]))
+        offset[:3, :3] *= _scale(r, table.get("scale"))
         color = _color(r, table.get("color"))
         out.append(Body(r.string("name", mesh.stem), mesh, axis, offset, color))
     return tuple(out)
+
+
+def _scale(r: object, value: object) -> NDArray[np.float64]:
+    """``scale`` of a body: one positive number or three (x, y, z of the mesh), 1 if
+    absent."""
+    if value is None:
+        return np.ones(3)
+    vals = [value] * 3 if isinstance(value, int | float) and not isinstance(value, bool) \
+        else value
+    if isinstance(vals, list) and len(vals) == 3 and all(
+            isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
+            and x > 0 for x in vals):
+        return np.array(vals, dtype=np.float64)
+    raise r.err("scale", "must be a positive number or three (x, y, z of the mesh; 1000 "  # type: ignore[attr-defined]
+                f"for a mesh in m), got {value!r}")
 
 
 def _color(r: object, value: object) -> tuple[float, float, float]:

@@ -79,6 +79,36 @@ def test_bad_and_missing_meshes_name_the_file(tmp_path):
     r.write_text((ROBOTS / "sr6_dh.toml").read_text().replace('"#c8c8d0"', '"steel"'))
     with pytest.raises(er.RobotFileError, match="color"):
         er.load_robot(r)
+    for bad in ("0", "-1.0", "[1, 2]", '"mm"', "true", "[1, 1, nan]"):
+        r.write_text((ROBOTS / "sr6_dh.toml").read_text().replace(
+            'color = "#c8c8d0"', f'color = "#c8c8d0"\nscale = {bad}', 1))
+        with pytest.raises(er.RobotFileError, match=r"bodies\[\d\]\.scale: must be a "
+                           "positive number or three"):
+            er.load_robot(r)
+
+
+def test_a_body_scale_scales_the_mesh_in_its_own_coordinates(tmp_path):
+    """``scale`` multiplies the mesh's coordinates before ``xyz``/``abc`` place it: a
+    mesh in m with scale 1000 lies where the same mesh in mm lies without one."""
+    tri_mm = np.array([[[0, 0, 0], [100, 0, 0], [0, 50, 20]]], float)
+    save_mesh(tmp_path / "mm.stl", tri_mm)
+    save_mesh(tmp_path / "m.stl", tri_mm / 1000.0)
+    base = {"name": "one axis", "kinematics": "universal",
+            "joints": [{"motion": "Rz", "z": 300.0}]}
+    place = {"axis": 1, "xyz": [10.0, 0.0, 5.0], "abc": [90.0, 0.0, 30.0]}
+    at = tmp_path / "robot.toml"  # mesh paths are relative to the robot file
+    r_mm = er.Robot.from_dict({**base, "bodies": [{"mesh": "mm.stl", **place}]}, at)
+    r_m = er.Robot.from_dict({**base, "bodies": [{"mesh": "m.stl", "scale": 1000, **place}]},
+                             at)
+    r_3 = er.Robot.from_dict({**base, "bodies": [
+        {"mesh": "m.stl", "scale": [1000, 1000, 1000.0], **place}]}, at)
+    q = np.array([0.7])
+    want = body_triangles(r_mm, r_mm.bodies[0], q)
+    for r in (r_m, r_3):
+        np.testing.assert_allclose(body_triangles(r, r.bodies[0], q), want, atol=1e-9)
+    placement, scale = er.bodies.split_offset(r_m.bodies[0].offset)
+    np.testing.assert_allclose(scale, [1000.0] * 3)
+    np.testing.assert_allclose(placement, r_mm.bodies[0].offset, atol=1e-12)
 
 
 @pytest.mark.parametrize("a, b", [("kr125_universal", "kr125_dh"),

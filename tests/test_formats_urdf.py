@@ -214,6 +214,25 @@ def test_a_non_stl_mesh_is_left_out_with_a_warning_and_stl_meshes_become_bodies(
     np.testing.assert_allclose(t[0, 1], [0.0, 110.0, 100.0], atol=1e-9)
 
 
+def test_a_urdf_mesh_in_metres_keeps_its_scale_in_a_robot_file(tmp_path):
+    from er_dvlp.bodies import body_triangles, save_mesh
+
+    tri = np.array([[[0, 0, 0], [0.1, 0, 0], [0, 0.05, 0.02]]], float)  # m, no scale
+    save_mesh(tmp_path / "part.stl", tri)
+    p = tmp_path / "m.urdf"
+    p.write_text(HEAD + '<link name="a"/>\n<link name="b"><visual><origin xyz="0.01 0 0" '
+                 'rpy="0 0 0.5"/><geometry><mesh filename="part.stl"/></geometry></visual>'
+                 "</link>\n" + _joint("j1", "a", "b") + "</robot>\n")
+    r = er.load_robot(p)
+    toml = tmp_path / "m.toml"
+    assert main(["convert", str(p), "--to", "chain", "-o", str(toml)]) == 0
+    assert "scale = [1000.0, 1000.0, 1000.0]" in toml.read_text()
+    back = er.load_robot(toml)
+    for q in (0.0, 0.4, -2.0):
+        np.testing.assert_allclose(body_triangles(back, back.bodies[0], np.array([q])),
+                                   body_triangles(r, r.bodies[0], np.array([q])), atol=1e-9)
+
+
 def test_convert_command_writes_urdf_and_reads_it_back(tmp_path):
     out = tmp_path / "ls6.toml"
     assert main(["convert", str(DATA / "epson_ls6.urdf"), "--to", "universal", "-o",

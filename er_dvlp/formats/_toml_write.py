@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..bodies import split_offset
 from ..frames import DEG, frame_to_xyzabc
 from ..robot import Robot
 from ._chain import chain_tip
@@ -38,8 +39,8 @@ def _frame(name: str, T: np.ndarray, lines: list[str], always: bool = False) -> 
 
 
 def to_toml(robot: Robot, out_dir: str | Path | None = None) -> str:
-    """Robot-file text; mesh paths relative to ``out_dir`` (absolute if None). Bodies whose
-    mesh is scaled (URDF meshes in m) cannot be written and are left out, with a comment."""
+    """Robot-file text; mesh paths relative to ``out_dir`` (absolute if None); a scaled
+    body (a URDF mesh in m) keeps its ``scale``."""
     k = robot.kinematics
     lines = [f"# written by er-dvlp convert: kinematics {k!r}, mm and degrees",
              f"name = {_str(robot.name)}"]
@@ -84,14 +85,13 @@ def to_toml(robot: Robot, out_dir: str | Path | None = None) -> str:
             lines += ["", "[[joints]]  # the TIP: fixed joints after the last axis",
                       'type = "fixed"', f"xyz = {_vec(v[:3])}", f"abc = {_vec(v[3:] * DEG)}"]
     for b in robot.bodies:
-        off = np.asarray(b.offset)
-        if not np.allclose(np.linalg.norm(off[:3, :3], axis=0), 1.0, rtol=0, atol=1e-12):
-            lines += ["", f"# body {b.name!r} ({b.mesh}) is scaled: not expressible here"]
-            continue
+        placement, scale = split_offset(b.offset)
         mesh = os.path.relpath(b.mesh, out_dir) if out_dir is not None else str(b.mesh)
-        v = frame_to_xyzabc(off)
+        v = frame_to_xyzabc(placement)
         lines += ["", "[[bodies]]", f"name = {_str(b.name)}",
                   f"mesh = {_str(Path(mesh).as_posix())}", f"axis = {b.axis}",
-                  f"xyz = {_vec(v[:3])}", f"abc = {_vec(v[3:] * DEG)}",
-                  f"color = {_vec(b.color)}"]
+                  f"xyz = {_vec(v[:3])}", f"abc = {_vec(v[3:] * DEG)}"]
+        if not np.allclose(scale, 1.0, rtol=0, atol=1e-12):
+            lines.append(f"scale = {_vec(scale)}")
+        lines.append(f"color = {_vec(b.color)}")
     return "\n".join(lines) + "\n"

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from ..bodies import split_offset
 from ..frames import frame_to_abc
 from ..robot import Robot
 from ._chainform import chain_form
@@ -38,13 +39,6 @@ def _origin(parent: ET.Element, T: Array) -> None:
     c, b, a = frame_to_abc(T)[::-1]  # URDF rpy = (roll x, pitch y, yaw z), R = Rz Ry Rx
     ET.SubElement(parent, "origin", xyz=" ".join(_num(v / 1000.0) for v in T[:3, 3]),
                   rpy=" ".join(_num(v) for v in (c, b, a)))
-
-
-def _rigid_and_scale(offset: Array) -> tuple[Array, Array]:
-    s = np.linalg.norm(offset[:3, :3], axis=0)
-    R = offset.copy()
-    R[:3, :3] = offset[:3, :3] / s
-    return R, s
 
 
 def to_urdf(robot: Robot, out_dir: str | Path | None = None) -> str:
@@ -86,7 +80,7 @@ def to_urdf(robot: Robot, out_dir: str | Path | None = None) -> str:
         k = body.axis
         # body frame = frame after joint k @ offset = link_k @ Post_k @ offset
         place = np.asarray(body.offset) if k == 0 else cf.posts[k - 1] @ body.offset
-        rigid, s = _rigid_and_scale(place)
+        rigid, s = split_offset(place)
         vis = ET.SubElement(links[names[k]], "visual", name=body.name)
         _origin(vis, rigid)
         geom = ET.SubElement(vis, "geometry")
