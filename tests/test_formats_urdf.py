@@ -214,6 +214,30 @@ def test_a_non_stl_mesh_is_left_out_with_a_warning_and_stl_meshes_become_bodies(
     np.testing.assert_allclose(t[0, 1], [0.0, 110.0, 100.0], atol=1e-9)
 
 
+def test_a_link_without_an_stl_visual_shows_its_stl_collision_mesh(tmp_path):
+    """ROS packages ship .dae visuals and STL collision meshes: the collision mesh is
+    drawn, with one warning naming the visual it stands in for."""
+    from er_dvlp.bodies import body_triangles, save_mesh
+
+    save_mesh(tmp_path / "col.stl", np.array([[[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0]]], float))
+    (tmp_path / "vis.dae").write_text("<COLLADA/>")
+    p = tmp_path / "c.urdf"
+    p.write_text(HEAD + '<link name="a"/>\n<link name="b"><visual><geometry><mesh '
+                 'filename="vis.dae"/></geometry></visual><collision><origin xyz="0.02 0 0"/>'
+                 '<geometry><mesh filename="col.stl"/></geometry></collision></link>\n'
+                 + _joint("j1", "a", "b") + "</robot>\n")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        r = er.load_robot(p)
+    msgs = [str(w.message) for w in caught if issubclass(w.category, RobotFileWarning)]
+    assert len(msgs) == 1 and "link 'b': no STL visual (link 'b' visual 0: vis.dae: not an " \
+        "STL file): its STL collision mesh is shown instead" in msgs[0]
+    assert [b.name for b in r.bodies] == ["b_collision"] and r.bodies[0].axis == 1
+    t = body_triangles(r, r.bodies[0], np.array([0.0]))
+    np.testing.assert_allclose(t[0], [[20, 0, 100], [120, 0, 100], [20, 100, 100]],
+                               atol=1e-9)
+
+
 def test_a_urdf_mesh_in_metres_keeps_its_scale_in_a_robot_file(tmp_path):
     from er_dvlp.bodies import body_triangles, save_mesh
 

@@ -244,8 +244,8 @@ def _reduce(p: Path, chain: list[Any]) -> tuple[list[Joint], Array, list[tuple[s
 
 def _bodies(p: Path, model: Any, robot: Robot, placed: list[tuple[str, int, Array]],
             base_link: str) -> tuple[Any, ...]:
-    """STL visuals of the links on the chain as bodies (scaled to mm)."""
-    from ..bodies import Body
+    """STL visuals of the links on the chain as bodies (scaled to mm); a link whose
+    visuals are no STL files shows its STL collision meshes instead."""
     from ._chain import align
 
     ydp = _yourdfpy()
@@ -260,29 +260,52 @@ def _bodies(p: Path, model: Any, robot: Robot, placed: list[tuple[str, int, Arra
         after.append(np.linalg.inv(align(j.unit) @ np.asarray(j.post)))
     out = []
     for link, k, F in [(base_link, 0, np.eye(4)), *placed]:
-        for vi, vis in enumerate(links[link].visuals):
-            mesh = vis.geometry.mesh if vis.geometry is not None else None
-            if mesh is None:
-                continue
-            where = f"link {link!r} visual {vi}: {mesh.filename}"
-            if not mesh.filename.lower().endswith(".stl"):
-                warnings.warn(f"{p}: {where}: not an STL file, the visual is left out "
-                              "(convert it to STL to see it)", RobotFileWarning, stacklevel=3)
-                continue
-            found = Path(ydp.filename_handler_magic(mesh.filename, dir=str(p.parent)))
-            if not found.is_file():
-                warnings.warn(f"{p}: {where}: file not found, the visual is left out",
-                              RobotFileWarning, stacklevel=3)
-                continue
-            V = np.eye(4) if vis.origin is None else np.array(vis.origin, dtype=np.float64)
-            V[:3, 3] *= 1000.0
-            s = np.ones(3) if mesh.scale is None else np.broadcast_to(
-                np.asarray(mesh.scale, dtype=np.float64), (3,))
-            S = np.diag([*(1000.0 * s), 1.0])  # STL in m -> mm
-            offset = after[k] @ F @ V @ S
-            name = f"{link}" if len(links[link].visuals) == 1 else f"{link}_{vi}"
-            out.append(Body(name, found.resolve(), k, offset))
+        lk = links[link]
+        got, missed = _stl_bodies(p, ydp, link, "visual", lk.visuals, after[k] @ F, k)
+        if missed and not got:  # no visual to show: the link's STL collision meshes
+            got, _ = _stl_bodies(p, ydp, link, "collision", lk.collisions, after[k] @ F, k)
+            if got:
+                warnings.warn(f"{p}: link {link!r}: no STL visual ({'; '.join(missed)}): "
+                              "its STL collision mesh is shown instead", RobotFileWarning,
+                              stacklevel=3)
+                missed = []
+        for msg in missed:
+            warnings.warn(f"{p}: {msg}, the visual is left out (convert it to STL to see "
+                          "it)", RobotFileWarning, stacklevel=3)
+        out += got
     return tuple(out)
+
+
+def _stl_bodies(p: Path, ydp: Any, link: str, kind: str, items: Any, place: Array, k: int
+                ) -> tuple[list[Any], list[str]]:
+    """Bodies of the STL meshes among a link's visuals (or collisions) and what was left
+    out: ``(bodies, ["link 'l' visual 1: a.dae: not an STL file", ...])``."""
+    from ..bodies import Body
+
+    got: list[Any] = []
+    missed: list[str] = []
+    for vi, item in enumerate(items):
+        mesh = item.geometry.mesh if item.geometry is not None else None
+        if mesh is None:
+            continue
+        where = f"link {link!r} {kind} {vi}: {mesh.filename}"
+        if not mesh.filename.lower().endswith(".stl"):
+            missed.append(f"{where}: not an STL file")
+            continue
+        found = Path(ydp.filename_handler_magic(mesh.filename, dir=str(p.parent)))
+        if not found.is_file():
+            missed.append(f"{where}: file not found")
+            continue
+        V = np.eye(4) if item.origin is None else np.array(item.origin, dtype=np.float64)
+        V[:3, 3] *= 1000.0
+        s = np.ones(3) if mesh.scale is None else np.broadcast_to(
+            np.asarray(mesh.scale, dtype=np.float64), (3,))
+        S = np.diag([*(1000.0 * s), 1.0])  # STL in m -> mm
+        name = link if len(items) == 1 else f"{link}_{vi}"
+        if kind != "visual":
+            name += f"_{kind}"
+        got.append(Body(name, found.resolve(), k, place @ V @ S))
+    return got, missed
 
 
 def _detect(robot: Robot) -> InverseSelection:
