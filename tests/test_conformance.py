@@ -204,6 +204,32 @@ def test_stable_labels_catches_a_plugin_that_swaps_configurations(tmp_path):
     assert not by["stable-labels"].passed  # ... but the labels swap at y = 0
 
 
+def test_a_plugin_answering_degrees_fails_without_the_hosts_degrees_warning(tmp_path):
+    """The kit judges answers by where their FK leads: a plugin that answers in degrees
+    fails ok-reaches-target, and the host's "degrees passed as radians?" RangeWarning,
+    meant for a caller's own joints, is not raised from the kit's FK of the answers."""
+    import warnings
+
+    plugin = tmp_path / "degrees.py"
+    plugin.write_text(
+        "import numpy as np\n"
+        "import er_dvlp as er\n"
+        "from er_dvlp.solvers import opw\n"
+        "def inverse(bTt):\n"
+        "    q, w = opw.solve(er.context.current().robot, bTt[None])\n"
+        "    return [(np.degrees(q[0, k]), w[0, k]) for k in range(8)]\n"
+        "@er.hookimpl\n"
+        "def er_register_kinematics(register):\n"
+        "    register(slot=9, name='DLL #8 degrees', inverse=inverse, configs=8)\n")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        report = check_kinematics(ROBOTS / "kr125_universal.toml", 9, plugins=[plugin],
+                                  entry_points=False, examples=20, sweep=300,
+                                  properties=["ok-reaches-target"])
+    assert not report.passed
+    assert not [w for w in caught if issubclass(w.category, er.RangeWarning)]
+
+
 def test_the_kit_finds_the_reports_upright_projection_in_the_scara_stages():
     """Stage 03 on turns a tilted target upright and says OK (correction 6 of
     docs/tutorial/README.md); the finished plugin says Unreach."""

@@ -6,6 +6,7 @@ Units: rad and mm; frames 4x4.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -15,7 +16,7 @@ from hypothesis import assume as _hypothesis_assume
 from hypothesis import strategies as st
 from numpy.typing import NDArray
 
-from ..errors import ErDvlpError
+from ..errors import ErDvlpError, RangeWarning
 from ..frames import rotation_angle
 from ..host import Host
 from ..warnings import Warn
@@ -96,10 +97,19 @@ def _solve(host: Host, number: int, T: Array, name: str, q: Array | None = None)
                                             str(exc).splitlines()[0])) from None
 
 
+def answer_frames(host: Host, q: Array) -> Array:
+    """``host.forward(q)`` of joints a plugin answered, without the host's
+    :class:`~er_dvlp.RangeWarning`: the kit judges wrong answers by where they lead; a
+    "degrees passed as radians?" note about them would blame the kit's own call."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RangeWarning)
+        return host.forward(q)
+
+
 def _pose_error(host: Host, qk: Array, T: Array) -> tuple[float, float]:
     Tq = FRAMES.get(qk.tobytes()) if FRAMES else None
     if Tq is None:
-        Tq = host.forward(qk)
+        Tq = answer_frames(host, qk)
     return float(np.linalg.norm(Tq[:3, 3] - T[:3, 3])), float(rotation_angle(Tq, T))
 
 

@@ -115,6 +115,7 @@ def oracle(host: Any, number: int, n: int = 10000, seed: int = 0) -> str:
     """Brute force: "" when ``n`` random round trips hold, else what went wrong."""
     from ..frames import rotation_angle
     from ..warnings import Warn
+    from ._base import answer_frames
     from .strategies import sampling_box
 
     r = host.robot
@@ -136,7 +137,7 @@ def oracle(host: Any, number: int, n: int = 10000, seed: int = 0) -> str:
         return f"round trip {i}: the original joints are not among the reached configurations"
     ok = (w == int(Warn.OK)) & np.all(np.isfinite(q), axis=-1)
     if ok.any():
-        F = host.forward(q[ok])
+        F = answer_frames(host, q[ok])
         Tt = np.broadcast_to(T[:, None], (*q.shape[:2], 4, 4))[ok]
         dp = np.linalg.norm(F[:, :3, 3] - Tt[:, :3, 3], axis=1)
         da = rotation_angle(F, Tt) if r.dofs >= 4 else np.zeros(len(F))

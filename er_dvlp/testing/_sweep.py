@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from . import _tolerance as tp
 from . import properties as props
+from ._base import answer_frames
 from ._singular import special_vectors
 from .properties import Counterexample, NotApplicable, PropertyFailed, Tolerance
 from .strategies import _reach, rotations_batch, sampling_box
@@ -57,7 +58,7 @@ def _batch_answers(host: Any, number: int, T: Array) -> Iterator[None]:
     finite = np.all(np.isfinite(Q), axis=1)
     F = np.full((len(Q), 4, 4), np.nan)
     if finite.any():
-        F[finite] = host.forward(Q[finite])
+        F[finite] = answer_frames(host, Q[finite])
     props.ANSWERS.clear()
     props.FRAMES.clear()
     make = type(res)  # one single-target result per target, as host.inverse gives it
