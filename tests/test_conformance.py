@@ -230,6 +230,32 @@ def test_a_plugin_answering_degrees_fails_without_the_hosts_degrees_warning(tmp_
     assert not [w for w in caught if issubclass(w.category, er.RangeWarning)]
 
 
+def test_a_plugin_that_raises_for_some_targets_gets_a_report_not_an_exception(tmp_path):
+    """The sweep solves its targets in one batch; a plugin raising for one of them made
+    the whole check raise. Now the check reports it as a counterexample with the target
+    (shrunk like any other) and the plugin's error."""
+    plugin = tmp_path / "raiser.py"
+    plugin.write_text(
+        "import math\n"
+        "import er_dvlp as er\n"
+        "from er_dvlp.solvers import opw\n"
+        "def inverse(bTt):\n"
+        "    if bTt[0, 3] > 1500:\n"
+        "        math.acos(1.5)\n"
+        "    q, w = opw.solve(er.context.current().robot, bTt[None])\n"
+        "    return [(q[0, k], w[0, k]) for k in range(8)]\n"
+        "@er.hookimpl\n"
+        "def er_register_kinematics(register):\n"
+        "    register(slot=9, name='DLL #8 raiser', inverse=inverse, configs=8)\n")
+    report = check_kinematics(ROBOTS / "kr125_universal.toml", 9, plugins=[plugin],
+                              entry_points=False, examples=20, sweep=300,
+                              properties=["ok-reaches-target", "original-among-ok"])
+    assert not report.passed
+    cx = report.failures[0].counterexample
+    assert cx is not None and cx.target[0, 3] > 1500 and cx.got == "an error"
+    assert "inverse raised ValueError: math domain error" in format_report(report)
+
+
 def test_the_kit_finds_the_reports_upright_projection_in_the_scara_stages():
     """Stage 03 on turns a tilted target upright and says OK (correction 6 of
     docs/tutorial/README.md); the finished plugin says Unreach."""

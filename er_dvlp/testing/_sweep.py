@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import ErDvlpError
 from . import _tolerance as tp
 from . import properties as props
 from ._base import answer_frames
@@ -52,19 +53,30 @@ class SweepResult:
 
 @contextmanager
 def _batch_answers(host: Any, number: int, T: Array) -> Iterator[None]:
-    """Solve every target in one call; the checks find the answers by target bytes."""
-    res = host.inverse(T, number=number)
-    Q = res.q.reshape(-1, host.robot.dofs)
+    """Solve every target in one call; the checks find the answers by target bytes.
+
+    Where the batch fails (a plugin that raises, or answers what the host refuses, for
+    some target), the targets are solved one by one instead and the failing ones are left
+    out: a check that meets one solves it again and reports the error with its target."""
+    props.ANSWERS.clear()
+    props.FRAMES.clear()
+    try:
+        res = host.inverse(T, number=number)
+    except ErDvlpError:
+        answers = _one_by_one(host, number, T)
+    else:
+        make = type(res)  # one single-target result per target, as host.inverse gives it
+        answers = [make(res.q[i], res.warnings[i], (), res.number, res.sub_id, res.name,
+                        _labels(res)) for i in range(len(T))]
+    for t, a in zip(T, answers, strict=True):
+        if a is not None:
+            props.ANSWERS[t.tobytes()] = a
+    got = [a.q for a in answers if a is not None]
+    Q = np.concatenate(got) if got else np.empty((0, host.robot.dofs))
     finite = np.all(np.isfinite(Q), axis=1)
     F = np.full((len(Q), 4, 4), np.nan)
     if finite.any():
         F[finite] = answer_frames(host, Q[finite])
-    props.ANSWERS.clear()
-    props.FRAMES.clear()
-    make = type(res)  # one single-target result per target, as host.inverse gives it
-    for i in range(len(T)):
-        props.ANSWERS[T[i].tobytes()] = make(res.q[i], res.warnings[i], (), res.number,
-                                             res.sub_id, res.name, _labels(res))
     for q, f, ok in zip(Q, F, finite, strict=True):
         if ok:
             props.FRAMES[q.tobytes()] = f
@@ -76,6 +88,17 @@ def _batch_answers(host: Any, number: int, T: Array) -> Iterator[None]:
         props.ANSWERS.clear()
         props.FRAMES.clear()
         tp.SINGULARITY.clear()
+
+
+def _one_by_one(host: Any, number: int, T: Array) -> list[Any]:
+    """``host.inverse`` of each target; None where it raises an ErDvlpError."""
+    out: list[Any] = []
+    for t in T:
+        try:
+            out.append(host.inverse(t, number=number))
+        except ErDvlpError:
+            out.append(None)
+    return out
 
 
 def _labels(res: Any) -> tuple[str, ...]:
