@@ -183,19 +183,29 @@ def test_solver_19_reaches_a_pose_of_random_scaras(robot):
     assert res.ok.any() or (res.warnings == er.WARN_SINGULAR).any()
 
 
-def test_stable_labels_catches_a_plugin_that_swaps_configurations(tmp_path):
-    plugin = tmp_path / "swapper.py"
+def _opw_plugin(tmp_path, name: str, lines: str):
+    """A slot-9 plugin around solver 17's answer ``q, w`` for the KR 125/2: ``lines``
+    (indented 4) compute and return its answer from ``bTt``, ``q`` and ``w``."""
+    plugin = tmp_path / f"{name}.py"
     plugin.write_text(
+        "import math\n"
         "import numpy as np\n"
         "import er_dvlp as er\n"
         "from er_dvlp.solvers import opw\n"
         "def inverse(bTt):\n"
         "    q, w = opw.solve(er.context.current().robot, bTt[None])\n"
-        "    order = [1, 0, 3, 2, 5, 4, 7, 6] if bTt[1, 3] > 0 else list(range(8))\n"
-        "    return [(q[0, k], w[0, k]) for k in order]\n"
+        + lines +
         "@er.hookimpl\n"
         "def er_register_kinematics(register):\n"
-        "    register(slot=9, name='DLL #8 swapper', inverse=inverse, configs=8)\n")
+        f"    register(slot=9, name='DLL #8 {name}', inverse=inverse, configs=8)\n")
+    return plugin
+
+
+def test_stable_labels_catches_a_plugin_that_swaps_configurations(tmp_path):
+    plugin = _opw_plugin(tmp_path, "swapper",
+                         "    order = [1, 0, 3, 2, 5, 4, 7, 6] if bTt[1, 3] > 0 else "
+                         "list(range(8))\n"
+                         "    return [(q[0, k], w[0, k]) for k in order]\n")
     report = check_kinematics(ROBOTS / "kr125_universal.toml", 9, plugins=[plugin],
                               entry_points=False, examples=100, sweep=0,
                               properties=["stable-labels", "ok-reaches-target"])
@@ -210,17 +220,8 @@ def test_a_plugin_answering_degrees_fails_without_the_hosts_degrees_warning(tmp_
     meant for a caller's own joints, is not raised from the kit's FK of the answers."""
     import warnings
 
-    plugin = tmp_path / "degrees.py"
-    plugin.write_text(
-        "import numpy as np\n"
-        "import er_dvlp as er\n"
-        "from er_dvlp.solvers import opw\n"
-        "def inverse(bTt):\n"
-        "    q, w = opw.solve(er.context.current().robot, bTt[None])\n"
-        "    return [(np.degrees(q[0, k]), w[0, k]) for k in range(8)]\n"
-        "@er.hookimpl\n"
-        "def er_register_kinematics(register):\n"
-        "    register(slot=9, name='DLL #8 degrees', inverse=inverse, configs=8)\n")
+    plugin = _opw_plugin(tmp_path, "degrees",
+                         "    return [(np.degrees(q[0, k]), w[0, k]) for k in range(8)]\n")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         report = check_kinematics(ROBOTS / "kr125_universal.toml", 9, plugins=[plugin],
@@ -234,19 +235,10 @@ def test_a_plugin_that_raises_for_some_targets_gets_a_report_not_an_exception(tm
     """The sweep solves its targets in one batch; a plugin raising for one of them made
     the whole check raise. Now the check reports it as a counterexample with the target
     (shrunk like any other) and the plugin's error."""
-    plugin = tmp_path / "raiser.py"
-    plugin.write_text(
-        "import math\n"
-        "import er_dvlp as er\n"
-        "from er_dvlp.solvers import opw\n"
-        "def inverse(bTt):\n"
-        "    if bTt[0, 3] > 1500:\n"
-        "        math.acos(1.5)\n"
-        "    q, w = opw.solve(er.context.current().robot, bTt[None])\n"
-        "    return [(q[0, k], w[0, k]) for k in range(8)]\n"
-        "@er.hookimpl\n"
-        "def er_register_kinematics(register):\n"
-        "    register(slot=9, name='DLL #8 raiser', inverse=inverse, configs=8)\n")
+    plugin = _opw_plugin(tmp_path, "raiser",
+                         "    if bTt[0, 3] > 1500:\n"
+                         "        math.acos(1.5)\n"
+                         "    return [(q[0, k], w[0, k]) for k in range(8)]\n")
     report = check_kinematics(ROBOTS / "kr125_universal.toml", 9, plugins=[plugin],
                               entry_points=False, examples=20, sweep=300,
                               properties=["ok-reaches-target", "original-among-ok"])
