@@ -40,7 +40,8 @@ class Site:
 
     @property
     def name(self) -> str:
-        return f"{self.operator} in {self.function} (line {self.line})"
+        """Unique among a plugin's sites: a line may hold several of one kind."""
+        return f"{self.operator} in {self.function} (line {self.line}, site {self.index})"
 
 
 def _kind(node: ast.AST) -> str | None:
