@@ -69,6 +69,38 @@ def samples(robot: er.Robot, n: int, seed: int = 0) -> np.ndarray:
     return np.random.default_rng(seed).uniform(lo, hi, (n, robot.dofs))
 
 
+def _atan2_costs(n: int = 2_000_000) -> tuple[float, float]:
+    """ns a call of the solver kernels' atan2 and of math.atan2, in one compiled loop
+    over normal (y, x) pairs (the median of 5)."""
+    import math
+
+    import numba
+
+    from er_dvlp._kernels._scalar import atan2
+
+    @numba.njit
+    def ours(y: np.ndarray, x: np.ndarray) -> float:
+        s = 0.0
+        for i in range(y.size):
+            s += atan2(y[i], x[i])
+        return s
+
+    @numba.njit
+    def lib(y: np.ndarray, x: np.ndarray) -> float:
+        s = 0.0
+        for i in range(y.size):
+            s += math.atan2(y[i], x[i])
+        return s
+
+    rng = np.random.default_rng(0)
+    y, x = rng.normal(size=n), rng.normal(size=n)
+    out = []
+    for f in (ours, lib):
+        f(y[:10], x[:10])
+        out.append(timed(lambda f=f: f(y, x), repeat=5) / n * 1e9)
+    return out[0], out[1]
+
+
 def _floor_call(robot: er.Robot) -> Callable[[np.ndarray], object]:
     """What every host call of a plugin must do and nothing else, without function
     layers: check and copy the target, make it read-only, set the context, call, check
@@ -158,6 +190,9 @@ def bench_opw() -> None:
     row("host.inverse batch of 200k, poses/s", f"{n / t_host / 1e6:.2f} M")
     t1 = timed(lambda: h.inverse(T[0], number=17), number=2000)
     row("single host.inverse", f"{t1 * 1e6:.1f} us", "<= 5 us", "yes" if t1 <= 5e-6 else "no")
+    ours, lib = _atan2_costs()
+    row("atan2 in a compiled loop: the kernels' own / math.atan2, ns a call",
+        f"{ours:.1f} / {lib:.1f} ns")
     T1, q1, w1 = T[:1].copy(), np.empty((1, 8, 6)), np.empty((1, 8), dtype=np.int64)
     tk = timed(lambda: K.solve(T1, P, q1, w1), number=5000)
     row("the kernel on one target (what the host calls)", f"{tk * 1e6:.2f} us")

@@ -132,16 +132,19 @@ def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
     for s in range(0, n, BLOCK):
         blk = check_block(A[s:s + BLOCK], start=s)
         m = blk.shape[0]
+        if sel.direct is not None:  # a built-in kernel: no context, into the result's rows
+            if sel.whole:
+                run_kernel(sel.direct[0], blk, sel.direct[1], q[s:s + m], w[s:s + m])
+            else:
+                qb, wb = run_kernel(sel.direct[0], blk, sel.direct[1])
+                q[s:s + m], w[s:s + m] = qb[:, :configs], wb[:, :configs]
+            if progress is not None:
+                progress(s + m, n)
+            continue
         ctx = context(host, sel)
         token = _ACTIVE.set(ctx)
         try:
-            if sel.direct is not None:
-                if sel.whole:
-                    run_kernel(sel.direct[0], blk, sel.direct[1], q[s:s + m], w[s:s + m])
-                else:
-                    qb, wb = run_kernel(sel.direct[0], blk, sel.direct[1])
-                    q[s:s + m], w[s:s + m] = qb[:, :configs], wb[:, :configs]
-            elif e.inverse_batch is not None:
+            if e.inverse_batch is not None:
                 if not e.builtin:
                     blk.flags.writeable = False  # a read-only copy of the caller's
                 try:

@@ -64,11 +64,11 @@ def _atan_small(u: float) -> float:
 
 @numba.njit(cache=True)
 def atan2(y: float, x: float) -> float:
-    """``math.atan2(y, x)`` [rad] to within 2.5 ulp at half its cost: the solver kernels
-    take a dozen per target. Zeros, infinities and NaN go to ``math.atan2`` (the same
-    signs and special values); otherwise the octant is reduced to ``|u| <= tan(pi/8)``
-    with one division and :func:`_atan_small` evaluated there (tests/test_kernels_solvers.py
-    holds it to extended-precision references)."""
+    """``math.atan2(y, x)`` [rad] to within 2.5 ulp for ~60 % of its cost (``bench.py
+    opw``): the solver kernels take a dozen per target. Zeros, infinities and NaN go to
+    ``math.atan2`` (the same signs and special values); otherwise the octant is reduced
+    to ``|u| <= tan(pi/8)`` with one division and :func:`_atan_small` evaluated there
+    (tests/test_kernels_solvers.py holds it to extended-precision references)."""
     ax = abs(x)
     ay = abs(y)
     if not (ax < math.inf and ay < math.inf) or (ax == 0.0 and ay == 0.0):
@@ -115,7 +115,7 @@ def sssa_cs(x: float, y: float, z: float) -> tuple[float, float, float]:
 def wrap1(x: float) -> float:
     """Angle x [rad] into [-pi, pi). Without a branch: x itself, bit for bit, where it
     lies there already (x - 2 pi * 0.0); a branch on that was mispredicted for half of a
-    solver's wrist angles (6 % of a 17 target)."""
+    solver's wrist angles (~6 % of a 17 target in an A/B run)."""
     return x - TWO_PI * math.floor((x + math.pi) * HALF_INV_PI)
 
 

@@ -253,7 +253,7 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> 
                     r0, r1, r2 = cb, sbb * sc, sbb * cc
                 Y = _mul(c3m, Z)
                 m4 = atan2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
-                                Y[0] * r0 + Y[1] * r1 + Y[2] * r2)
+                           Y[0] * r0 + Y[1] * r1 + Y[2] * r2)
             m6 = s6 * m6
             # |sin q5| (ZYZ) or |cos q5| (ZYX) below SINGULAR_TOL: sb is that value
             wrist_singular = sb < SINGULAR_TOL
