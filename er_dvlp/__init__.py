@@ -42,6 +42,7 @@ from .errors import (
     RobotFileError,
     RobotFileWarning,
 )
+from .formats import load_robot
 from .frames import (
     DEG,
     RAD,
@@ -86,7 +87,7 @@ from .hookspecs import SolverProfile, hookimpl
 from .host import Host, InverseResult, TraceResult
 from .jacobian import cartesian_velocity, condition_number, joint_velocity, manipulability
 from .path import PathResult
-from .robot import DHParams, InverseSelection, Joint, Robot, load_robot
+from .robot import DHParams, InverseSelection, Joint, Robot
 from .warnings import (
     WARN_CNFG,
     WARN_NO_INVKIN,

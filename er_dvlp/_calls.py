@@ -27,7 +27,7 @@ from .solvers._common import run_kernel
 from .warnings import WARN_CNFG
 
 if TYPE_CHECKING:
-    from .host import Host
+    from ._hostlike import HostLike
 
 __all__ = ["Selection", "call_batch", "call_one"]
 
@@ -65,7 +65,7 @@ class Selection:
         self.direct: tuple[Any, Array] | None = None
 
 
-def context(host: Host, sel: Selection) -> KinContext:
+def context(host: HostLike, sel: Selection) -> KinContext:
     """A KinContext for one call (or one block), its buffers as before a call."""
     ctx = sel.pool.pop() if sel.pool else KinContext(
         host.robot, host._q, sel.configs, sel.sub_id, sel.e.slot)
@@ -76,7 +76,7 @@ def context(host: Host, sel: Selection) -> KinContext:
     return ctx
 
 
-def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
+def call_one(host: HostLike, sel: Selection, T: Array) -> InverseResult:
     """One checked target ``T (1, 4, 4)`` through the selection's solver."""
     if sel.direct is not None:  # a built-in kernel: no context, no plugin to guard
         K, P = sel.direct
@@ -127,7 +127,7 @@ def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
     return InverseResult(q, w, msgs, e.slot, sel.sub_id, e.name, sel.labels)
 
 
-def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
+def call_batch(host: HostLike, sel: Selection, A: Array, progress: Progress | None
                ) -> InverseResult:
     """A batch ``A (N, 4, 4)``: checked whole first, then solved in blocks."""
     e, configs, sid, note, labels = sel.e, sel.configs, sel.sub_id, sel.note, sel.labels
@@ -173,7 +173,7 @@ def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
     return InverseResult(q, w, tuple(msgs), e.slot, sid, e.name, labels)
 
 
-def _per_target(host: Host, e: KinematicsEntry, ctx: KinContext, blk: Array, q: Array,
+def _per_target(host: HostLike, e: KinematicsEntry, ctx: KinContext, blk: Array, q: Array,
                 w: NDArray[np.int64]) -> None:
     """A user plugin solves one target per call: call it for each row of ``blk``."""
     blk.flags.writeable = False

@@ -25,7 +25,7 @@ __all__ = ["add_commands"]
 
 
 def _pose(args: argparse.Namespace, which: str) -> np.ndarray:
-    from .cli import parse_pose, parse_pose_json
+    from ._cli_common import parse_pose, parse_pose_json
 
     v, js = getattr(args, f"{which}_pose"), getattr(args, f"{which}_json")
     if v is not None:
@@ -37,7 +37,7 @@ def _pose(args: argparse.Namespace, which: str) -> np.ndarray:
 
 
 def cmd_path(args: argparse.Namespace) -> int:
-    from .cli import _ik_tolerance, make_host, robot_of
+    from ._cli_common import ik_tolerance, make_host, robot_of
 
     robot = robot_of(args, args.file)
     if args.steps < 1:
@@ -58,7 +58,7 @@ def cmd_path(args: argparse.Namespace) -> int:
                                      or min(args.weights) < 0 or not any(args.weights)):
         raise UsageError(f"--weights: {robot.dofs} numbers >= 0, not all 0, one per joint")
     number = host.entry(args.kin).slot
-    tol_mm, tol_rad, position_only = _ik_tolerance(args, robot, number, host)
+    tol_mm, tol_rad, position_only = ik_tolerance(args, robot, number, host)
     pr = host.path(start, end, args.steps, near=near, weights=args.weights, number=args.kin,
                    sub_id=args.sub_id, tcp=args.tcp, tol=tol_mm, max_jump=args.max_jump * RAD)
     off = pr.errors_rad[np.isfinite(pr.errors_rad)]
@@ -122,7 +122,7 @@ def cmd_path(args: argparse.Namespace) -> int:
 
 def add_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Add ``path`` to the sub-command action ``sub``."""
-    from .cli import add_plugin_options
+    from ._cli_common import add_plugin_options
 
     num = finite_float
     s = sub.add_parser("path", help="a straight Cartesian line, solved step by step")

@@ -9,10 +9,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ._cli_common import TOL_MM, add_plugin_options, make_host, parse_pose, robot_of
 from ._format import UsageError, finite_float, joints_to_internal
 from ._jog import MAX_PASSES, MAX_STEPS
 from ._output import check_output
-from .cli import TOL_MM, add_plugin_options, make_host, parse_pose, robot_of
 from .errors import ErDvlpError
 
 __all__ = ["add_commands"]

@@ -88,23 +88,10 @@ class Choice:
             vendor = "abb"
         self.vendor = vendor
         self.status, self.turn, self.cf = args.status, args.turn, args.cf
-        self.offsets = None
-        if args.axis_offset is not None:
-            if vendor is None:
-                raise UsageError("--axis-offset needs --vendor kuka|abb")
-            if len(args.axis_offset) != robot.dofs:
-                raise UsageError(f"--axis-offset: {robot.dofs} values (deg/mm), one per "
-                                 f"joint; got {len(args.axis_offset)}")
-            self.offsets = np.where(robot.rotary, np.array(args.axis_offset) * RAD,
-                                    np.array(args.axis_offset))
-        self.directions = None
-        if args.axis_direction is not None:
-            if vendor is None:
-                raise UsageError("--axis-direction needs --vendor kuka|abb")
-            if len(args.axis_direction) != robot.dofs:
-                raise UsageError(f"--axis-direction: {robot.dofs} values +1 or -1, one per "
-                                 f"joint; got {len(args.axis_direction)}")
-            self.directions = np.array(args.axis_direction, dtype=np.float64)
+        off = _per_joint(args.axis_offset, "--axis-offset", "values (deg/mm)", vendor, robot)
+        self.offsets = None if off is None else np.where(robot.rotary, off * RAD, off)
+        self.directions = _per_joint(args.axis_direction, "--axis-direction",
+                                     "values +1 or -1", vendor, robot)
 
     def inverse_kwargs(self) -> dict[str, Any]:
         return {} if self.near is None else {"near": self.near, "weights": self.weights}
@@ -173,3 +160,15 @@ class Choice:
             what = (f"Status {self.status} Turn {self.turn}" if self.status is not None
                     else "cf " + " ".join(map(str, self.cf)))
             print(f"  {what}: configuration {sel['config']}  {fmt_vec(sel['q'])}")
+
+
+def _per_joint(values: list[float] | None, option: str, what: str, vendor: str | None,
+               robot: Robot) -> np.ndarray | None:
+    """The values of a vendor option that takes one value per joint, checked."""
+    if values is None:
+        return None
+    if vendor is None:
+        raise UsageError(f"{option} needs --vendor kuka|abb")
+    if len(values) != robot.dofs:
+        raise UsageError(f"{option}: {robot.dofs} {what}, one per joint; got {len(values)}")
+    return np.array(values, dtype=np.float64)

@@ -19,8 +19,9 @@ import numpy as np
 
 from ._shipped import ROBOT_SUFFIXES, find_robot, near_names, shipped
 from .errors import ErDvlpError
+from .formats import load_robot
 from .frames import DEG, RAD, frame_to_xyzabc
-from .robot import Robot, load_robot
+from .robot import Robot
 
 __all__ = [
     "SHIPPED_ROBOTS",
@@ -92,9 +93,10 @@ def numerical_options(robot: Robot, args: Any) -> Robot:
     pairs = getattr(args, "numerical", None)
     if not pairs:
         return robot
-    from ._robot_file import with_numerical
+    from ._robot_dict import numerical_from_pairs
 
-    return with_numerical(robot, pairs)
+    return robot.replace(numerical={**robot.numerical,
+                                    **numerical_from_pairs(pairs, robot.dofs)})
 
 
 def link_options(args: Any) -> dict[str, Any]:

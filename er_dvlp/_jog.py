@@ -13,7 +13,7 @@ from .frames import invT
 from .warnings import Warn
 
 if TYPE_CHECKING:
-    from .host import Host
+    from ._hostlike import HostLike
 
 __all__ = ["MAX_PASSES", "MAX_STEPS", "jog"]
 
@@ -32,7 +32,7 @@ def _count(name: str, v: object, hi: int) -> int:
     return int(v)
 
 
-def jog(host: Host, dx: float, dy: float, dz: float, frame: str, steps: int, passes: int,
+def jog(host: HostLike, dx: float, dy: float, dz: float, frame: str, steps: int, passes: int,
         number: int | None, tol: float) -> TraceResult:
     """See :meth:`er_dvlp.Host.jog_tcp`."""
     if frame not in ("world", "tool"):

@@ -7,12 +7,20 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
+from ._select import (
+    Limits,
+    check_seed,
+    check_weights,
+    near_turns,
+    nearest_index,
+    turn_variants,
+)
 from .errors import KinematicsError
 from .warnings import Warn
 
-__all__ = ["TRACE_TOL", "InverseResult", "TraceResult"]
+__all__ = ["TRACE_TOL", "InverseResult", "TraceResult", "with_nearest"]
 
 Array = NDArray[np.float64]
 
@@ -66,8 +74,6 @@ class InverseResult:
         """``(V, dofs)`` every +-360 deg variant of configuration ``k``'s joints [rad/mm]
         inside the travel ranges (of target ``i`` for a batch); ``(0, dofs)`` where its
         joints are unset (NaN). A joint with no variant inside keeps its value."""
-        from ._select import turn_variants
-
         if self._limits is None:
             raise KinematicsError("turns() needs the robot's travel ranges: use a result "
                                   "of host.inverse")
@@ -137,3 +143,19 @@ class TraceResult:
         ok = np.ones(len(self.points), dtype=bool)
         ok[list(self.failed)] = False
         return ok
+
+
+def with_nearest(res: InverseResult, seed: ArrayLike, weights: ArrayLike | None,
+                 limits: Limits) -> InverseResult:
+    """``res`` with every configuration moved to its turn nearest ``seed`` and the
+    nearest configuration named (:attr:`InverseResult.nearest`)."""
+    dofs = res.q.shape[-1]
+    s = check_seed(seed, dofs, res.q.shape[:-2])
+    w = check_weights(weights, dofs)
+    q = near_turns(res.q, s[..., None, :], limits)
+    k = nearest_index(q, res.warnings, s, w)
+    out = InverseResult(q, res.warnings, res.messages, res.number, res.sub_id, res.name,
+                        res.labels)
+    out._limits = limits
+    out._nearest = (None if k < 0 else int(k)) if k.ndim == 0 else k
+    return out

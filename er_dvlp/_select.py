@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,10 +28,8 @@ from numpy.typing import ArrayLike, NDArray
 from .errors import KinematicsError
 from .warnings import Warn
 
-if TYPE_CHECKING:
-    from ._results import InverseResult
-
-__all__ = ["RANGE_TOL", "Limits", "distance", "near_turns", "nearest", "turn_variants"]
+__all__ = ["ELIGIBLE", "RANGE_TOL", "Limits", "check_seed", "check_weights", "distance",
+           "near_turns", "nearest_index", "turn_variants"]
 
 Array = NDArray[np.float64]
 Limits = tuple[NDArray[np.bool_], Array, Array]  # rotary, lower, upper [rad/mm]
@@ -128,21 +125,3 @@ def nearest_index(q: Array, warnings: NDArray[np.int64], seed: Array, weights: A
     d = np.where(ok, d, np.inf)
     k = np.argmin(d, axis=-1)
     return np.where(ok.any(axis=-1), k, -1)
-
-
-def nearest(res: InverseResult, seed: ArrayLike, weights: ArrayLike | None,
-            limits: Limits) -> InverseResult:
-    """``res`` with every configuration moved to its turn nearest ``seed`` and the
-    nearest configuration named (:attr:`InverseResult.nearest`)."""
-    from ._results import InverseResult
-
-    dofs = res.q.shape[-1]
-    s = check_seed(seed, dofs, res.q.shape[:-2])
-    w = check_weights(weights, dofs)
-    q = near_turns(res.q, s[..., None, :], limits)
-    k = nearest_index(q, res.warnings, s, w)
-    out = InverseResult(q, res.warnings, res.messages, res.number, res.sub_id, res.name,
-                        res.labels)
-    out._limits = limits
-    out._nearest = (None if k < 0 else int(k)) if k.ndim == 0 else k
-    return out

@@ -10,8 +10,6 @@ Units: mm; frames as everywhere (4x4, columns n o a p), in robot base coordinate
 
 from __future__ import annotations
 
-import math
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -19,7 +17,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .errors import ErDvlpError, RobotFileError, RobotFileWarning
+from ._parts import Body
+from .errors import ErDvlpError
 from .frames import invT, trans
 
 if TYPE_CHECKING:
@@ -43,27 +42,6 @@ Array = NDArray[np.float64]
 
 class BodyError(ErDvlpError, ValueError):
     """A body or its mesh is missing or malformed (names the file)."""
-
-
-@dataclass(frozen=True)
-class Body:
-    """One body: ``mesh`` path, ``axis`` (0 = foot), ``offset`` 4x4 in the axis frame.
-
-    ``offset`` places the mesh's coordinates in the axis frame; its rotation columns may
-    carry a scale per mesh axis (a mesh in m scaled to mm: 1000), see
-    :func:`split_offset`."""
-
-    name: str
-    mesh: Path
-    axis: int
-    offset: Array
-    color: tuple[float, float, float] = (0.7, 0.7, 0.7)
-
-    @property
-    def missing(self) -> bool:
-        """The mesh file is not there (the robot loaded with a warning; pictures leave the
-        body out and say so, distances to it raise :class:`BodyError`)."""
-        return not self.mesh.is_file()
 
 
 @dataclass(frozen=True)
@@ -337,65 +315,3 @@ def split_offset(offset: ArrayLike) -> tuple[Array, Array]:
     placement = off.copy()
     placement[:3, :3] = off[:3, :3] / scale
     return placement, scale
-
-
-def parse_bodies(path: Path | str, raw: object, dofs: int) -> tuple[Body, ...]:
-    """The ``[[bodies]]`` tables of a robot file (used by the loader)."""
-    from ._robot_file import _Reader
-    from .frames import RAD, xyzabc_to_frame
-
-    if not isinstance(raw, list) or not all(isinstance(t, dict) for t in raw):
-        raise RobotFileError(path, "bodies", "must be [[bodies]] tables")
-    root = Path(path).parent if isinstance(path, Path) else Path.cwd()
-    out = []
-    for i, table in enumerate(raw):
-        r = _Reader(path, f"bodies[{i}]", table)
-        r.only(("name", "mesh", "axis", "xyz", "abc", "scale", "color"))
-        mesh = (root / r.string("mesh")).resolve()
-        if not mesh.is_file():  # bodies are for pictures and distances: kinematics load
-            warnings.warn(f"{path}: bodies[{i}].mesh: mesh file {mesh} does not exist; the "
-                          "kinematics load all the same, pictures leave the body out",
-                          RobotFileWarning, stacklevel=4)
-        axis = r.integer("axis", 0)
-        if not 0 <= axis <= dofs:
-            raise r.err("axis", f"must be 0 (the foot) .. {dofs}, got {axis}")
-        xyz = r.vector("xyz", 3, (0.0, 0.0, 0.0))
-        abc = r.vector("abc", 3, (0.0, 0.0, 0.0))
-        offset = xyzabc_to_frame(np.array([*xyz, *(np.array(abc) * RAD)]))
-        offset[:3, :3] *= _scale(r, table.get("scale"))
-        color = _color(r, table.get("color"))
-        out.append(Body(r.string("name", mesh.stem), mesh, axis, offset, color))
-    return tuple(out)
-
-
-#: Largest body scale factor (a mesh in m is 1000; 1e308 overflows the pictures).
-MAX_SCALE = 1e6
-
-
-def _scale(r: object, value: object) -> NDArray[np.float64]:
-    """``scale`` of a body: one positive number or three (x, y, z of the mesh), 1 if
-    absent."""
-    if value is None:
-        return np.ones(3)
-    vals = [value] * 3 if isinstance(value, int | float) and not isinstance(value, bool) \
-        else value
-    if isinstance(vals, list) and len(vals) == 3 and all(
-            isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
-            and 0 < x <= MAX_SCALE for x in vals):
-        return np.array(vals, dtype=np.float64)
-    raise r.err("scale", "must be a positive number or three (x, y, z of the mesh; 1000 "  # type: ignore[attr-defined]
-                f"for a mesh in m), each at most {MAX_SCALE:g}, got {value!r}"[:300])
-
-
-def _color(r: object, value: object) -> tuple[float, float, float]:
-    if value is None:
-        return (0.7, 0.7, 0.7)
-    if isinstance(value, str) and value.startswith("#") and len(value) == 7:
-        try:
-            return tuple(int(value[k:k + 2], 16) / 255.0 for k in (1, 3, 5))  # type: ignore[return-value]
-        except ValueError:
-            pass
-    if isinstance(value, list) and len(value) == 3 and all(
-            isinstance(x, int | float) and 0 <= x <= 1 for x in value):
-        return (float(value[0]), float(value[1]), float(value[2]))
-    raise r.err("color", f"must be '#rrggbb' or [r, g, b] with 0..1 each, got {value!r}")  # type: ignore[attr-defined]

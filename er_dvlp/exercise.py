@@ -34,9 +34,10 @@ from numpy.typing import NDArray
 
 from ._format import fmt_vec, joints_to_user, pose_to_user
 from .errors import RangeWarning
+from .formats import load_robot
 from .frames import DEG
 from .host import Host
-from .robot import Robot, load_robot
+from .robot import Robot
 from .tutorial import REACHED, SLOTS, Stage, TutorialError, _samples, stage, stages
 from .warnings import Warn
 

@@ -23,8 +23,9 @@ from ._results import TRACE_TOL, InverseResult, TraceResult
 from ._targets import _KERNELS, BLOCK, TARGET_TOL, _kernels, as_targets, check_one
 from .context import activate, readonly_view
 from .errors import ErDvlpError, FrameError, KinematicsError, RangeWarning, RobotFileError
+from .formats import load_robot
 from .plugins import KinematicsEntry, Registry, collect, make_plugin_manager
-from .robot import Robot, load_robot
+from .robot import Robot
 from .warnings import WARN_CNFG, Warn
 
 if TYPE_CHECKING:
@@ -274,9 +275,9 @@ class Host:
         res = self._inverse(bTt, number, sub_id, progress)
         res._limits = self._limits
         if near is not None:
-            from ._select import nearest
+            from ._results import with_nearest
 
-            return nearest(res, near, weights, self._limits)
+            return with_nearest(res, near, weights, self._limits)
         if weights is not None:
             raise KinematicsError("weights= needs near= (the seed the weights measure from)")
         return res

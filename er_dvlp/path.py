@@ -23,7 +23,7 @@ from .frames import invT, rotation_angle
 from .warnings import Warn
 
 if TYPE_CHECKING:
-    from .host import Host
+    from ._hostlike import HostLike
 
 __all__ = ["MAX_JUMP", "PathResult", "interpolate", "run_path", "slerp_frames"]
 
@@ -168,7 +168,7 @@ def _no_answer(ws: IntArray) -> int:
     return int(Warn.CNFG)
 
 
-def run_path(host: Host, start: ArrayLike, end: ArrayLike, steps: int,
+def run_path(host: HostLike, start: ArrayLike, end: ArrayLike, steps: int,
              near: ArrayLike | None, weights: ArrayLike | None, number: int | None,
              sub_id: int | None, tcp: bool, tol: float, max_jump: float) -> PathResult:
     """See :meth:`er_dvlp.Host.path`."""

@@ -1,5 +1,6 @@
-"""The robot model and its forward kinematics for every description (the robot-file
-loader, re-exported here, lives in :mod:`er_dvlp._robot_file`).
+"""The robot model and its forward kinematics for every description (its parts, joints
+and DH rows, live in :mod:`er_dvlp._parts`; robot files are read by :mod:`er_dvlp.formats`,
+``er_dvlp.load_robot``).
 
 Units: the robot file is in mm and degrees; a :class:`Robot` holds mm and radians.
 Joint value q (what users and inverse kinematics see) and model value theta are
@@ -18,108 +19,32 @@ kinematics, link frames and Jacobian run in compiled kernels on these arrays
 
 from __future__ import annotations
 
-import math
 import numbers
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._kernels import load
+from ._parts import (
+    DHParams,
+    DHTable,
+    InverseSelection,
+    Joint,
+    Kinematics,
+    pre_frame,
+)
+from ._robot_dict import robot_fields
 from .errors import FrameError, KinematicsError, RobotFileError
 from .frames import rob_kin_rot, trans
 
-__all__ = ["DHParams", "DHTable", "InverseSelection", "Joint", "Robot", "load_robot"]
+__all__ = ["DHParams", "DHTable", "InverseSelection", "Joint", "Robot"]
 
 Array = NDArray[np.float64]
 _F64 = np.dtype(np.float64)
-Kinematics = Literal["standard", "dh", "mdh", "universal", "chain", "plugin"]
-MOTIONS = ("Rx", "Ry", "Rz", "Tx", "Ty", "Tz")
-STANDARD_MOTIONS = ("Rz", "Ry", "Ry", "Rz", "Ry", "Rz")
-STANDARD_KEYS = ("l1x", "l1y", "l1z", "l2x", "l2y", "l2z", "l3x", "l3y", "l3z", "l5z")
-
-
-@dataclass(frozen=True)
-class DHParams:
-    """One row of ``inq_rob_dh_activ()`` as written: theta and alfa in rad, d and a in mm.
-
-    In a ``dh`` table (standard) a and alfa lead from joint i to joint i+1; in an ``mdh``
-    table (Craig) row i holds a_{i-1} and alpha_{i-1}, which lead from joint i-1 to joint i.
-    """
-
-    type: Literal["R", "T"]
-    theta: float
-    d: float
-    a: float
-    alfa: float
-
-    @property
-    def alpha(self) -> float:
-        return self.alfa
-
-
-class DHTable(tuple):  # type: ignore[type-arg]
-    """The rows of ``inq_rob_dh_activ()`` (a tuple of :class:`DHParams`) and
-    ``.convention``: ``"dh"`` (standard) or ``"mdh"`` (modified, Craig)."""
-
-    convention: str
-
-    def __new__(cls, rows: Sequence[DHParams], convention: str) -> DHTable:
-        t = super().__new__(cls, rows)
-        t.convention = convention
-        return t
-
-
-@dataclass(frozen=True)
-class Joint:
-    """One axis of a robot.
-
-    ``motion`` is the chain motion ("Rx" .. "Tz"; DH, MDH and chain joints move
-    about/along z). ``x, y, z`` are universal lengths [mm] (zero otherwise), ``dh`` the DH
-    or MDH row as written (None otherwise). ``offset`` [rad or mm], ``direction`` +-1 and
-    ``range`` (lo, hi) [rad or mm, joint values] as in the robot file.
-
-    A ``chain`` joint (the URDF model) has ``origin``, the 4x4 frame [mm] from the previous
-    joint's frame (the robot base for joint 1) to this joint's frame, fixed joints before it
-    folded in, and ``unit``, its axis (unit vector) in that frame. ``post`` is the constant
-    frame after the motion for the descriptions where it depends on the next row (``mdh``,
-    ``chain``); the loader and ``er_dvlp.formats`` fill it (``with_posts``). ``name``:
-    the joint's own name (kept from a URDF, written back by ``convert --to urdf``).
-    """
-
-    motion: str
-    x: float = 0.0
-    y: float = 0.0
-    z: float = 0.0
-    dh: DHParams | None = None
-    offset: float = 0.0
-    direction: int = 1
-    range: tuple[float, float] = (-math.inf, math.inf)
-    origin: Array | None = field(default=None, compare=False)
-    unit: tuple[float, float, float] | None = None
-    post: Array | None = field(default=None, compare=False, repr=False)
-    #: the joint's own name (a URDF joint's ``name``, a robot file's ``name``), or ""
-    name: str = field(default="", compare=False)
-
-    @property
-    def rotary(self) -> bool:
-        return self.motion[0] == "R"
-
-    @property
-    def axis(self) -> int:
-        return "xyz".index(self.motion[1])
-
-
-@dataclass(frozen=True)
-class InverseSelection:
-    """The robot file's ``[inverse]``: Inverse Kinematic No., Sub_ID, configurations."""
-
-    number: int
-    sub_id: int = 0
-    configs: int = 1
 
 
 @dataclass(frozen=True, eq=False)
@@ -352,11 +277,13 @@ class Robot:
 
     # --- construction -------------------------------------------------------------
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any], path: str | Path | None = None) -> Robot:
-        """Build a robot from the parsed content of a robot file (see docs/robot-files.md)."""
-        from ._robot_file import _parse
-
-        return _parse(data, Path(path) if path is not None else None)
+    def from_dict(cls, data: Mapping[str, Any], path: str | Path | None = None, *,
+                  allow_outside_plugins: bool = False) -> Robot:
+        """Build a robot from the parsed content of a robot file (see docs/robot-files.md);
+        ``path`` is the file it came from (messages name it; plugins resolve from its
+        folder and must lie inside it unless ``allow_outside_plugins``)."""
+        return cls(**robot_fields(data, Path(path) if path is not None else None,
+                                  allow_outside_plugins=allow_outside_plugins))
 
     def replace(self, **changes: Any) -> Robot:
         """A copy with some fields changed (e.g. ``tool=...``)."""
@@ -379,8 +306,6 @@ def _pre_frame(robot: Robot) -> Array:
             f"{robot.name}: the joints of a {robot.kinematics!r} robot need their constant "
             "frames: build them with er_dvlp.formats.with_posts(kinematics, joints, tip) "
             "or load the robot from a file")
-    from .formats._chain import pre_frame
-
     return pre_frame(robot.kinematics, robot.joints[0])
 
 
@@ -415,6 +340,3 @@ def _post_frame(j: Joint) -> Array:
         # Rz(theta) Tz(d + m) Tx(a) Rx(alpha) == Tz(d + m) Rz(theta) Tx(a) Rx(alpha)
         return rob_kin_rot(2, d.theta) @ trans(d.a, 0.0, 0.0) @ rest
     return trans(j.x, j.y, j.z)
-
-
-from ._robot_file import load_robot  # noqa: E402  (the loader builds the classes above)

@@ -20,9 +20,9 @@ from numpy.typing import NDArray
 
 from ._shipped import shipped
 from .errors import ErDvlpError
+from .formats import load_robot
 from .frames import invT, rotation_angle
 from .host import Host
-from .robot import load_robot
 from .warnings import WARN_CNFG, WARN_NO_INVKIN, WARN_OK, WARN_SINGULAR, WARN_SWE_EXCEED, Warn
 
 __all__ = ["SERIES", "SLOTS", "TUTORIAL", "Stage", "StageRun", "TargetRun", "diff_stage",

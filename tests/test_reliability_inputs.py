@@ -13,8 +13,9 @@ import pytest
 from conftest import ROBOTS
 
 import er_dvlp as er
-from er_dvlp._robot_file import MAX_FILE_BYTES, MAX_RESTARTS
+from er_dvlp._robot_dict import MAX_RESTARTS
 from er_dvlp.cli import main
+from er_dvlp.formats._read import MAX_FILE_BYTES
 from er_dvlp.solvers.numerical import NumericalOptions
 
 DATA = Path(__file__).parent / "data"

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from .._format import UsageError, resolve_robot
-from ..robot import load_robot
+from ..formats import load_robot
 
 __all__ = ["add_commands", "cmd_export_c"]
 

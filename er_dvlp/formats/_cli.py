@@ -10,7 +10,7 @@ from typing import Any
 
 from .._format import resolve_robot
 from .._output import atomic_output, check_output
-from ..robot import load_robot
+from . import load_robot
 
 __all__ = ["add_commands", "cmd_convert"]
 

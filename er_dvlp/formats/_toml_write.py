@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
+from .._parts import align
 from ..bodies import split_offset
 from ..frames import DEG, frame_to_xyzabc
 from ..robot import Robot
-from ._chain import chain_tip
 
 __all__ = ["to_toml"]
 
@@ -83,7 +83,9 @@ def to_toml(robot: Robot, out_dir: str | Path | None = None) -> str:
         if math.isfinite(lo) and math.isfinite(hi):
             lines.append(f"range = {_vec((lo * unit, hi * unit))}")
     if k == "chain":
-        tip = chain_tip(robot)
+        last = robot.joints[-1]  # the fixed frame [mm] from the last joint's to the TIP
+        assert last.unit is not None and last.post is not None
+        tip = align(last.unit) @ np.asarray(last.post)
         if not np.allclose(tip, np.eye(4), rtol=0, atol=0):
             v = frame_to_xyzabc(tip)
             lines += ["", "[[joints]]  # the TIP: fixed joints after the last axis",

@@ -22,9 +22,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from .._parts import with_posts
 from ..errors import ErDvlpError
 from ..robot import DHParams, Joint, Robot
-from ._chain import with_posts
 from ._chainform import chain_form
 
 __all__ = ["TARGETS", "ConversionError", "convert"]

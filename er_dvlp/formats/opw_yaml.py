@@ -81,7 +81,7 @@ def opw_parameters(path: str | Path) -> dict[str, Any]:
     except ImportError:  # pragma: no cover - a core dependency
         raise RobotFileError(p, None, "reading OPW yaml files needs PyYAML: "
                              "pip install pyyaml") from None
-    from .._robot_file import read_limited
+    from ._read import read_limited
 
     raw = read_limited(p)
     try:

@@ -31,7 +31,7 @@ DEFAULT_ORIENTATIONS = "cone:-z,30,16"
 
 def add_commands(sub: Any) -> None:
     """Add ``reach`` and ``reach-show`` to the ``er-dvlp`` sub-command action ``sub``."""
-    from ..cli import add_plugin_options
+    from .._cli_common import add_plugin_options
 
     s = sub.add_parser("reach", help="reachability map over a box of TCP positions",
                        description="Solve every voxel of a box times a set of TCP "

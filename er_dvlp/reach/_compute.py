@@ -18,10 +18,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ..formats import load_robot
 from ..frames import invT
 from ..host import Host
 from ..plot import config_labels
-from ..robot import Robot, load_robot
+from ..robot import Robot
 from ..warnings import Warn
 from ._grid import Grid, ReachError
 from ._orient import OrientationSet

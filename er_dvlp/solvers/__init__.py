@@ -13,10 +13,19 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from . import kuka_kr, numerical, scara, standard, ur
+from .._auto import Candidate, register_default
+from . import kuka_kr, numerical, opw, scara, standard, ur
 
 __all__ = ["BUILTIN_MODULES", "BUILTIN_SLOTS"]
 
 BUILTIN_MODULES: list[ModuleType] = [numerical, standard, kuka_kr, ur, scara]
 #: Numbers the host's own solvers hold, and their names.
 BUILTIN_SLOTS: dict[int, str] = {m.NUMBER: m.NAME for m in BUILTIN_MODULES}
+
+# The automatic choice for a robot whose file names no solver (a URDF): the closed forms
+# in this order, else 14 (er_dvlp._auto; the formats consult it, never this package).
+for _c in (Candidate(kuka_kr.NUMBER, "OPW", 8, opw.geometry),
+           Candidate(ur.NUMBER, "UR", 8, ur.geometry),
+           Candidate(scara.NUMBER, "SCARA", 2, scara.geometry),
+           Candidate(numerical.NUMBER, "numerical", 1, lambda robot: None, fallback=True)):
+    register_default(_c)

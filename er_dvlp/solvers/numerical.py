@@ -83,7 +83,7 @@ class NumericalOptions:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        from .._robot_file import MAX_ITERATIONS, MAX_RESTARTS, MAX_SEED
+        from .._robot_dict import MAX_ITERATIONS, MAX_RESTARTS, MAX_SEED
 
         def bad(what: str) -> KinematicsError:
             return KinematicsError(f"numerical solver 14: {what}")

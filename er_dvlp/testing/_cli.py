@@ -23,8 +23,8 @@ from .._format import (
     numerical_options,
     resolve_robot,
 )
+from ..formats import load_robot
 from ..frames import RAD
-from ..robot import load_robot
 
 __all__ = ["add_commands", "cmd_check"]
 

@@ -29,8 +29,9 @@ from typing import Any
 import numpy as np
 
 from ..errors import ErDvlpError, KinematicsError
+from ..formats import load_robot
 from ..host import Host
-from ..robot import Joint, Robot, load_robot
+from ..robot import Joint, Robot
 from ..warnings import Warn
 
 __all__ = ["VariedRun", "check_varied", "vary_robot"]

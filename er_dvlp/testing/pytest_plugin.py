@@ -19,8 +19,9 @@ from typing import Any
 
 import pytest
 
+from ..formats import load_robot
 from ..host import Host
-from ..robot import Robot, load_robot
+from ..robot import Robot
 
 __all__ = ["ErItem", "er_host", "er_kin", "er_robot"]
 
