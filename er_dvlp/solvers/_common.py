@@ -10,11 +10,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .._kernels import load
 from ..context import current
 from ..errors import KinematicsError
 from ..robot import Robot
 
-__all__ = ["REACH_TOL", "kernel_params", "put_joint_data", "run_kernel", "single_and_batch",
+__all__ = ["REACH_TOL", "kernel_functions", "kernel_params", "put_joint_data", "run_kernel",
+           "single_and_batch",
            "targets"]
 
 #: Reach tolerance of the closed-form solvers 15, 17, 18 and 19 [mm], one absolute figure for
@@ -116,3 +118,33 @@ def single_and_batch(solve: BatchSolver, kernel_of: KernelOf | None = None
 
     inverse_batch.kernel_of = kernel_of  # type: ignore[attr-defined]
     return inverse, inverse_batch
+
+
+def kernel_functions(kernel: str, number: int, build: Callable[[Robot], NDArray[np.float64]]
+                     ) -> tuple[Callable[[Robot], NDArray[np.float64]], KernelOf, BatchSolver]:
+    """The three functions of a solver with one compiled kernel (``er_dvlp._kernels.<kernel>``,
+    of :func:`run_kernel`'s form) and a parameter array ``build(robot)``:
+
+    - ``params(robot)``: the parameter array, built once per robot (read-only);
+    - ``kernel_of(robot) -> (K, P)``: the kernel module and that array (a KinematicsError
+      for a robot outside the family, from ``build``);
+    - ``solve(robot, bTt (N, 4, 4)) -> (q (N, CONFIGS, DOFS), warnings (N, CONFIGS))``:
+      every configuration of N targets (base -> TIP, mm; joints in rad or mm), one target
+      a batch of one."""
+    key = f"{kernel}-kernel"
+
+    def params(robot: Robot) -> NDArray[np.float64]:
+        return kernel_params(robot, key, lambda: build(robot))
+
+    def kernel_of(robot: Robot) -> tuple[Any, NDArray[np.float64]]:
+        return load(kernel), params(robot)
+
+    def solve(robot: Robot, bTt: NDArray[np.float64]
+              ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        P = params(robot)
+        return run_kernel(load(kernel), targets(robot, bTt, number), P)
+
+    for f, what in ((params, "parameter array"), (kernel_of, "kernel and parameters"),
+                    (solve, "every configuration of a batch of targets")):
+        f.__doc__ = f"Solver {number}'s {what} (:func:`er_dvlp.solvers._common.kernel_functions`)."
+    return params, kernel_of, solve

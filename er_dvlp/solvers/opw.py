@@ -26,7 +26,6 @@ tolerance is the absolute :data:`~er_dvlp.solvers._common.REACH_TOL` (mm).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -35,7 +34,7 @@ from .._kernels import load
 from ..errors import KinematicsError
 from ..frames import EulerOrder, _inv_frames, rot
 from ..robot import Robot
-from ._common import REACH_TOL, kernel_params, put_joint_data, run_kernel, targets
+from ._common import REACH_TOL, kernel_functions, put_joint_data
 
 __all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "kernel_of", "solve"]
 
@@ -274,20 +273,4 @@ def _params(robot: Robot) -> Array:
     return P
 
 
-def params(robot: Robot) -> Array:
-    """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    return kernel_params(robot, "opw-kernel", lambda: _params(robot))
-
-
-def kernel_of(robot: Robot) -> tuple[Any, Array]:
-    """The kernel module and ``robot``'s parameter array (a KinematicsError for a robot
-    outside the family)."""
-    return load("opw"), params(robot)
-
-
-def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
-    """All 8 configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
-    ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
-    alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
-    P = params(robot)
-    return run_kernel(load("opw"), targets(robot, bTt, 17), P)
+params, kernel_of, solve = kernel_functions("opw", 17, _params)

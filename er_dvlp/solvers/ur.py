@@ -47,11 +47,9 @@ from ..hookspecs import hookimpl
 from ..robot import Robot
 from ._common import (
     REACH_TOL,
-    kernel_params,
+    kernel_functions,
     put_joint_data,
-    run_kernel,
     single_and_batch,
-    targets,
 )
 
 __all__ = ["CONFIG_LABELS", "NAME", "NUMBER", "URGeometry", "geometry", "kernel_of",
@@ -238,23 +236,7 @@ def _params(robot: Robot) -> Array:
     return P
 
 
-def params(robot: Robot) -> Array:
-    """The kernel's parameter array of ``robot`` (built once per robot; read-only)."""
-    return kernel_params(robot, "ur-kernel", lambda: _params(robot))
-
-
-def kernel_of(robot: Robot) -> tuple[Any, Array]:
-    """The kernel module and ``robot``'s parameter array (a KinematicsError for a robot
-    outside the family)."""
-    return load("ur"), params(robot)
-
-
-def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
-    """All 8 configurations of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) ->
-    ``q (N, 8, 6)`` joint values [rad], inside the travel ranges where a +-360
-    alternative allows, and ``warnings (N, 8)``. One target is a batch of one."""
-    P = params(robot)
-    return run_kernel(load("ur"), targets(robot, bTt, NUMBER), P)
+params, kernel_of, solve = kernel_functions("ur", NUMBER, _params)
 
 
 inverse, inverse_batch = single_and_batch(solve, kernel_of)
