@@ -18,12 +18,13 @@ from ._answers import (
     from_pairs,
     plugin_failed,
 )
+from ._kernels import _parallel as parallel
 from ._kernels import load
 from ._results import InverseResult
-from ._targets import BLOCK, check_block
+from ._targets import BLOCK, TARGET_TOL, check_block
 from .context import _ACTIVE, KinContext
+from .errors import FrameError
 from .plugins import KinematicsEntry
-from .solvers._common import run_kernel
 from .warnings import WARN_CNFG
 
 if TYPE_CHECKING:
@@ -132,6 +133,9 @@ def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
     """A batch ``A (N, 4, 4)``: checked whole first, then solved in blocks."""
     e, configs, sid, note, labels = sel.e, sel.configs, sel.sub_id, sel.note, sel.labels
     n, dofs = A.shape[0], host._dofs
+    if sel.direct is not None:  # a built-in kernel: checked and solved in one pass
+        q, w = _direct_batch(sel, A, progress)
+        return InverseResult(q, w, (note,) if note else (), e.slot, sid, e.name, labels)
     for s in range(0, n, BLOCK):  # every target is checked before any plugin runs
         check_block(A[s:s + BLOCK], start=s)
     q = np.empty((n, configs, dofs))
@@ -140,15 +144,6 @@ def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
     for s in range(0, n, BLOCK):
         blk = check_block(A[s:s + BLOCK], start=s)
         m = blk.shape[0]
-        if sel.direct is not None:  # a built-in kernel: no context, into the result's rows
-            if sel.whole:
-                run_kernel(sel.direct[0], blk, sel.direct[1], q[s:s + m], w[s:s + m])
-            else:
-                qb, wb = run_kernel(sel.direct[0], blk, sel.direct[1])
-                q[s:s + m], w[s:s + m] = qb[:, :configs], wb[:, :configs]
-            if progress is not None:
-                progress(s + m, n)
-            continue
         ctx = context(host, sel)
         token = _ACTIVE.set(ctx)
         try:
@@ -171,6 +166,28 @@ def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
         if progress is not None:
             progress(s + m, n)
     return InverseResult(q, w, tuple(msgs), e.slot, sid, e.name, labels)
+
+
+def _direct_batch(sel: Selection, A: Array, progress: Progress | None
+                  ) -> tuple[Array, NDArray[np.int64]]:
+    """A built-in kernel's batch: each batch thread checks and solves its own chunks of
+    ``A`` (``K.check_solve``, one parallel region for the batch: ``_kernels._parallel``).
+    A refused target raises FrameError naming the batch's first one, as the check of
+    :func:`call_batch` does; the answers are bit for bit those of one thread."""
+    K, P = sel.direct  # type: ignore[misc]
+    n = A.shape[0]
+    q = np.empty((n, K.CONFIGS, K.DOFS))
+    w = np.empty((n, K.CONFIGS), dtype=np.int64)
+    check_solve = K.check_solve
+    bad = parallel.run(n, lambda i0, i1: check_solve(A, TARGET_TOL, P, q, w, i0, i1),
+                       BLOCK, progress)
+    if bad >= 0:
+        check_block(A[bad:bad + 1], start=bad)  # raises, saying what is wrong
+        raise FrameError(f"target bTt: not a proper frame (target {bad} of the batch)"
+                         )  # pragma: no cover - the same checks
+    if sel.whole:
+        return q, w
+    return np.ascontiguousarray(q[:, :sel.configs]), np.ascontiguousarray(w[:, :sel.configs])
 
 
 def _per_target(host: Host, e: KinematicsEntry, ctx: KinContext, blk: Array, q: Array,

@@ -7,8 +7,10 @@ kernel module only through :func:`load`, from inside the function that needs it:
 ``import er_dvlp`` and the commands that solve nothing never import numba, and the first
 process that compiles says so on standard error ("compiling kernels, once").
 
-Threads follow numba's settings (``NUMBA_NUM_THREADS``); a kernel uses ``prange`` only
-where that was measured to pay for its compile time.
+Batches run on threads through :mod:`._parallel`: one parallel region per batch, the
+kernels' GIL-free range functions on chunks taken dynamically by each thread; the count
+follows numba's settings (``NUMBA_NUM_THREADS``, ``numba.set_num_threads``) and the
+cores the process may use (``os.sched_getaffinity``). No kernel uses ``prange``.
 """
 
 from __future__ import annotations
@@ -30,9 +32,9 @@ _LOCK = threading.RLock()  # re-entrant: a kernel module may load another at imp
 #: Kernel modules compiled together with functions of other modules of this package.
 #: numba checks a cached function only against its own source file, so :func:`load`
 #: drops a module's cache when one of these files is newer than it.
-DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar",), "scara": ("_scalar",),
+DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar", "host"), "scara": ("_scalar", "host"),
                                        "numerical": ("chain",), "jacobian": ("chain",),
-                                       "helpers": ("host",), "ur": ("_scalar",)}
+                                       "helpers": ("host",), "ur": ("_scalar", "host")}
 
 
 def _cache_roots() -> list[Path]:

@@ -6,8 +6,9 @@ is its result). The geometry comes in as one float array built by
 ``er_dvlp.solvers.opw`` (the layout is the ``P_*`` offsets below); the solution and its
 rules are documented there and in docs/solvers.md.
 
-Batches of at least :data:`PARALLEL_MIN` targets run on numba's threads (``prange``;
-``NUMBA_NUM_THREADS`` sets how many), smaller ones on the calling thread.
+Threaded batches run :func:`solve_range` (or, through the host, :func:`check_solve`)
+on chunks of :data:`GRAIN` targets, one chunk per thread at a time
+(``er_dvlp._kernels._parallel``); :func:`solve` runs on the calling thread.
 """
 
 from __future__ import annotations
@@ -16,11 +17,11 @@ import math
 
 import numba
 import numpy as np
-from numba import prange
 
 from ._scalar import GIMBAL_EPS, RANGE_EPS, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
+from .host import _frame
 
-__all__ = ["CONFIGS", "DOFS", "NP", "PARALLEL_MIN", "solve"]
+__all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
 
 # --- layout of the parameter array P -------------------------------------------------
 P_AINV = 0      # A^-1, 3 x 4, row-major: base -> frame A of axis 1
@@ -65,16 +66,22 @@ ELBOW_TOL = 1e-5
 #: Configurations and joints of one answer.
 CONFIGS = 8
 DOFS = 6
-PARALLEL_MIN = 256
-BLOCK = 64
+#: Targets per chunk of a threaded batch (er_dvlp._kernels._parallel).
+GRAIN = 4096
+
+#: Signatures of the range entry points (GIL released: er_dvlp._kernels._parallel runs
+#: them on several threads at once, each on its own chunk of the batch).
+RANGE_SIG = numba.int64(*SOLVER_SIG.args, numba.int64, numba.int64)
+CHECK_SIG = numba.int64(SOLVER_SIG.args[0], numba.float64, *SOLVER_SIG.args[1:],
+                        numba.int64, numba.int64)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
+def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
            w: np.ndarray) -> None:
-    """The 8 configurations of targets i0..i1-1 into q, w."""
+    """The 8 configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""
     for i in range(i0, i1):
-        _one(T, P, i, q, w)
+        _one(T, P, i - d, i, q, w)
 
 
 # 3 x 3 matrices as 9-tuples, row-major: they stay in registers
@@ -121,7 +128,8 @@ def _turn(M: tuple[float, ...], ax: int, c: float, s: float) -> tuple[float, ...
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> None:
+def _one(T: np.ndarray, P: np.ndarray, t: int, i: int, q: np.ndarray,
+         w: np.ndarray) -> None:
     """The 8 configurations of target i into q[i], w[i].
 
     The wrist rotation is ``Y = C R3^T R_t K`` with ``R3`` the rotation after axis 3,
@@ -133,9 +141,9 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> 
     c0 = P[P_CTIP]
     c1 = P[P_CTIP + 1]
     c2 = P[P_CTIP + 2]
-    wb0 = T[i, 0, 0] * c0 + T[i, 0, 1] * c1 + T[i, 0, 2] * c2 + T[i, 0, 3]
-    wb1 = T[i, 1, 0] * c0 + T[i, 1, 1] * c1 + T[i, 1, 2] * c2 + T[i, 1, 3]
-    wb2 = T[i, 2, 0] * c0 + T[i, 2, 1] * c1 + T[i, 2, 2] * c2 + T[i, 2, 3]
+    wb0 = T[t, 0, 0] * c0 + T[t, 0, 1] * c1 + T[t, 0, 2] * c2 + T[t, 0, 3]
+    wb1 = T[t, 1, 0] * c0 + T[t, 1, 1] * c1 + T[t, 1, 2] * c2 + T[t, 1, 3]
+    wb2 = T[t, 2, 0] * c0 + T[t, 2, 1] * c1 + T[t, 2, 2] * c2 + T[t, 2, 3]
     a = P_AINV
     cx0 = P[a] * wb0 + P[a + 1] * wb1 + P[a + 2] * wb2 + P[a + 3]
     cy0 = P[a + 4] * wb0 + P[a + 5] * wb1 + P[a + 6] * wb2 + P[a + 7]
@@ -151,8 +159,8 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> 
     ax1 = int(P[P_AX])
     ax2 = int(P[P_AX + 1])
     ax3 = int(P[P_AX + 2])
-    Rt = (T[i, 0, 0], T[i, 0, 1], T[i, 0, 2], T[i, 1, 0], T[i, 1, 1], T[i, 1, 2],
-          T[i, 2, 0], T[i, 2, 1], T[i, 2, 2])
+    Rt = (T[t, 0, 0], T[t, 0, 1], T[t, 0, 2], T[t, 1, 0], T[t, 1, 1], T[t, 1, 2],
+          T[t, 2, 0], T[t, 2, 1], T[t, 2, 2])
     X = _mul(_mat(P, P_R0T), _mul(Rt, _mat(P, P_K)))
     post1t = _mat(P, P_POST1T)
     post2t = _mat(P, P_POST2T)
@@ -322,19 +330,38 @@ def _put(P: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int, a0: float,
     w[i, k] = rank(unreach, arm_inside & ok3 & ok4 & ok5, singular)
 
 
-@numba.njit(SOLVER_SIG, cache=True, parallel=True)
+@numba.njit(SOLVER_SIG, cache=True, nogil=True)
 def solve(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray) -> None:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 8, 6)`` joint
-    values [rad], ``w (n, 8)`` warning codes, written into the caller's arrays (numpy
+    values, ``w (n, 8)`` warning codes, written into the caller's arrays (numpy
     allocates them: its large arrays start on huge pages, numba's would fault in page by
-    page)."""
+    page). One thread; :func:`solve_range` is the entry point of threaded batches."""
     n = T.shape[0]
     if q.shape[0] != n or q.shape[1] != 8 or q.shape[2] != 6 or w.shape[0] != n \
             or w.shape[1] != 8:
         raise ValueError("opw.solve: q must be (n, 8, 6) and w (n, 8)")
-    if n < PARALLEL_MIN:
-        _block(T, P, 0, n, q, w)
-    else:
-        blocks = (n + BLOCK - 1) // BLOCK
-        for k in prange(blocks):
-            _block(T, P, k * BLOCK, min(n, (k + 1) * BLOCK), q, w)
+    _block(T, P, 0, 0, n, q, w)
+
+
+@numba.njit(RANGE_SIG, cache=True, nogil=True)
+def solve_range(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray, i0: int,
+                i1: int) -> int:
+    """:func:`solve` of targets ``i0 .. i1 - 1`` only (one chunk of a threaded batch,
+    shapes checked by the caller); -1."""
+    _block(T, P, 0, i0, i1, q, w)
+    return -1
+
+
+@numba.njit(CHECK_SIG, cache=True, nogil=True)
+def check_solve(A: np.ndarray, tol: float, P: np.ndarray, q: np.ndarray, w: np.ndarray,
+                i0: int, i1: int) -> int:
+    """The host's check of targets ``A[i0:i1]`` (``er_dvlp._kernels.host.check_targets``:
+    refused, or re-orthonormalised into a frame the solver sees) and :func:`solve` of
+    each accepted one, target by target in one pass; the index of the first refused
+    target (its and later answers unwritten), or -1."""
+    buf = np.empty((1, 4, 4))
+    for i in range(i0, i1):
+        if not _frame(A[i], tol, buf[0]):
+            return i
+        _block(buf, P, i, i, i + 1, q, w)
+    return -1

@@ -3,8 +3,11 @@
 One compiled function, :func:`solve`, serves one target (a batch of one) and batches,
 writing each answer straight into the result arrays. The geometry comes in as one float
 array built by ``er_dvlp.solvers.scara`` (layout: the ``P_*`` offsets below); the
-solution and its rules are documented there and in docs/solvers.md. Batches of at least
-:data:`PARALLEL_MIN` targets run on numba's threads.
+solution and its rules are documented there and in docs/solvers.md.
+
+Threaded batches run :func:`solve_range` (or, through the host, :func:`check_solve`)
+on chunks of :data:`GRAIN` targets, one chunk per thread at a time
+(``er_dvlp._kernels._parallel``); :func:`solve` runs on the calling thread.
 """
 
 from __future__ import annotations
@@ -13,11 +16,11 @@ import math
 
 import numba
 import numpy as np
-from numba import prange
 
 from ._scalar import SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
+from .host import _frame
 
-__all__ = ["CONFIGS", "DOFS", "NP", "PARALLEL_MIN", "solve"]
+__all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
 
 P_AINV = 0      # A^-1, 3 x 4 row-major: base -> frame of axis 1 with z along the axes
 P_CTIP = 12     # the wrist point in the TIP frame (3)
@@ -44,17 +47,23 @@ ELBOW_TOL = 1e-5
 #: Configurations and joints of one answer.
 CONFIGS = 2
 DOFS = 4
-PARALLEL_MIN = 512
-BLOCK = 128
+#: Targets per chunk of a threaded batch (er_dvlp._kernels._parallel).
+GRAIN = 4096
+
+#: Signatures of the range entry points (GIL released: er_dvlp._kernels._parallel runs
+#: them on several threads at once, each on its own chunk of the batch).
+RANGE_SIG = numba.int64(*SOLVER_SIG.args, numba.int64, numba.int64)
+CHECK_SIG = numba.int64(SOLVER_SIG.args[0], numba.float64, *SOLVER_SIG.args[1:],
+                        numba.int64, numba.int64)
 
 
 @numba.njit(cache=True)
-def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
+def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
            w: np.ndarray) -> None:
-    """Both configurations of targets i0..i1-1 into q, w."""
+    """Both configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""
     a = P_AINV
     for i in range(i0, i1):
-        t = T[i]
+        t = T[i - d]
         # the target in frame A: rotation R, then the wrist point c
         R00 = P[a] * t[0, 0] + P[a + 1] * t[1, 0] + P[a + 2] * t[2, 0]
         R01 = P[a] * t[0, 1] + P[a + 1] * t[1, 1] + P[a + 2] * t[2, 1]
@@ -118,17 +127,38 @@ def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
             w[i, k] = rank(unreach, inside, singular)
 
 
-@numba.njit(SOLVER_SIG, cache=True, parallel=True)
+@numba.njit(SOLVER_SIG, cache=True, nogil=True)
 def solve(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray) -> None:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 2, 4)`` joint
-    values [rad, mm], ``w (n, 2)`` warning codes, written into the caller's arrays."""
+    values, ``w (n, 2)`` warning codes, written into the caller's arrays (numpy
+    allocates them: its large arrays start on huge pages, numba's would fault in page by
+    page). One thread; :func:`solve_range` is the entry point of threaded batches."""
     n = T.shape[0]
     if q.shape[0] != n or q.shape[1] != 2 or q.shape[2] != 4 or w.shape[0] != n \
             or w.shape[1] != 2:
         raise ValueError("scara.solve: q must be (n, 2, 4) and w (n, 2)")
-    if n < PARALLEL_MIN:
-        _block(T, P, 0, n, q, w)
-    else:
-        blocks = (n + BLOCK - 1) // BLOCK
-        for k in prange(blocks):
-            _block(T, P, k * BLOCK, min(n, (k + 1) * BLOCK), q, w)
+    _block(T, P, 0, 0, n, q, w)
+
+
+@numba.njit(RANGE_SIG, cache=True, nogil=True)
+def solve_range(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray, i0: int,
+                i1: int) -> int:
+    """:func:`solve` of targets ``i0 .. i1 - 1`` only (one chunk of a threaded batch,
+    shapes checked by the caller); -1."""
+    _block(T, P, 0, i0, i1, q, w)
+    return -1
+
+
+@numba.njit(CHECK_SIG, cache=True, nogil=True)
+def check_solve(A: np.ndarray, tol: float, P: np.ndarray, q: np.ndarray, w: np.ndarray,
+                i0: int, i1: int) -> int:
+    """The host's check of targets ``A[i0:i1]`` (``er_dvlp._kernels.host.check_targets``:
+    refused, or re-orthonormalised into a frame the solver sees) and :func:`solve` of
+    each accepted one, target by target in one pass; the index of the first refused
+    target (its and later answers unwritten), or -1."""
+    buf = np.empty((1, 4, 4))
+    for i in range(i0, i1):
+        if not _frame(A[i], tol, buf[0]):
+            return i
+        _block(buf, P, i, i, i + 1, q, w)
+    return -1

@@ -9,8 +9,9 @@ vectors are in the base frame at zero motion (every m_i = 0); the motion m_i of 
 turns everything after it about the line through that axis (right-handed about its
 direction h_i).
 
-Batches of at least :data:`PARALLEL_MIN` targets run on numba's threads (``prange``;
-``NUMBA_NUM_THREADS`` sets how many), smaller ones on the calling thread.
+Threaded batches run :func:`solve_range` (or, through the host, :func:`check_solve`)
+on chunks of :data:`GRAIN` targets, one chunk per thread at a time
+(``er_dvlp._kernels._parallel``); :func:`solve` runs on the calling thread.
 """
 
 from __future__ import annotations
@@ -19,11 +20,11 @@ import math
 
 import numba
 import numpy as np
-from numba import prange
 
 from ._scalar import GIMBAL_EPS, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
+from .host import _frame
 
-__all__ = ["CONFIGS", "DOFS", "NP", "PARALLEL_MIN", "solve"]
+__all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
 
 # --- layout of the parameter array P -------------------------------------------------
 P_CTIP = 0      # O5 (axes 5 and 6 meet there) in the TIP frame (3)
@@ -74,8 +75,14 @@ ELBOW_TOL = 1e-5
 #: Configurations and joints of one answer.
 CONFIGS = 8
 DOFS = 6
-PARALLEL_MIN = 256
-BLOCK = 64
+#: Targets per chunk of a threaded batch (er_dvlp._kernels._parallel).
+GRAIN = 4096
+
+#: Signatures of the range entry points (GIL released: er_dvlp._kernels._parallel runs
+#: them on several threads at once, each on its own chunk of the batch).
+RANGE_SIG = numba.int64(*SOLVER_SIG.args, numba.int64, numba.int64)
+CHECK_SIG = numba.int64(SOLVER_SIG.args[0], numba.float64, *SOLVER_SIG.args[1:],
+                        numba.int64, numba.int64)
 
 Vec = tuple[float, float, float]
 
@@ -162,15 +169,16 @@ def _theta_at(pa: float, pb: float, ta: float, tb: float, rho2: float, near: flo
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _block(T: np.ndarray, P: np.ndarray, i0: int, i1: int, q: np.ndarray,
+def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
            w: np.ndarray) -> None:
-    """The 8 configurations of targets i0..i1-1 into q, w."""
+    """The 8 configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""
     for i in range(i0, i1):
-        _one(T, P, i, q, w)
+        _one(T, P, i - d, i, q, w)
 
 
 @numba.njit(cache=True, error_model="numpy")
-def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> None:
+def _one(T: np.ndarray, P: np.ndarray, t: int, i: int, q: np.ndarray,
+         w: np.ndarray) -> None:
     """The 8 configurations of target i into q[i], w[i].
 
     Shoulder: ``n . rot(h1, -m1) (O5 - O1) = D1`` (two roots). Wrist:
@@ -183,9 +191,9 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> 
     # R06 = R_t K as its three rows: X[r] = row r of R_t times K
     k = (P[P_K], P[P_K + 1], P[P_K + 2], P[P_K + 3], P[P_K + 4], P[P_K + 5], P[P_K + 6],
          P[P_K + 7], P[P_K + 8])
-    t00, t01, t02 = T[i, 0, 0], T[i, 0, 1], T[i, 0, 2]
-    t10, t11, t12 = T[i, 1, 0], T[i, 1, 1], T[i, 1, 2]
-    t20, t21, t22 = T[i, 2, 0], T[i, 2, 1], T[i, 2, 2]
+    t00, t01, t02 = T[t, 0, 0], T[t, 0, 1], T[t, 0, 2]
+    t10, t11, t12 = T[t, 1, 0], T[t, 1, 1], T[t, 1, 2]
+    t20, t21, t22 = T[t, 2, 0], T[t, 2, 1], T[t, 2, 2]
     x00 = t00 * k[0] + t01 * k[3] + t02 * k[6]
     x01 = t00 * k[1] + t01 * k[4] + t02 * k[7]
     x02 = t00 * k[2] + t01 * k[5] + t02 * k[8]
@@ -197,9 +205,9 @@ def _one(T: np.ndarray, P: np.ndarray, i: int, q: np.ndarray, w: np.ndarray) -> 
     x22 = t20 * k[2] + t21 * k[5] + t22 * k[8]
     # O5 = p_t + R_t c_tip, relative to O1
     c0, c1, c2 = P[P_CTIP], P[P_CTIP + 1], P[P_CTIP + 2]
-    p = (t00 * c0 + t01 * c1 + t02 * c2 + T[i, 0, 3] - P[P_O1],
-         t10 * c0 + t11 * c1 + t12 * c2 + T[i, 1, 3] - P[P_O1 + 1],
-         t20 * c0 + t21 * c1 + t22 * c2 + T[i, 2, 3] - P[P_O1 + 2])
+    p = (t00 * c0 + t01 * c1 + t02 * c2 + T[t, 0, 3] - P[P_O1],
+         t10 * c0 + t11 * c1 + t12 * c2 + T[t, 1, 3] - P[P_O1 + 1],
+         t20 * c0 + t21 * c1 + t22 * c2 + T[t, 2, 3] - P[P_O1 + 2])
     h1 = _v(P, P_H1)
     n = _v(P, P_N)
     hxn = _v(P, P_HXN)
@@ -368,17 +376,38 @@ def _put(P: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int, v0: float,
     w[i, k] = rank(unreach, inside, singular)
 
 
-@numba.njit(SOLVER_SIG, cache=True, parallel=True)
+@numba.njit(SOLVER_SIG, cache=True, nogil=True)
 def solve(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray) -> None:
     """``T (n, 4, 4)`` base -> TIP targets, ``P`` the geometry -> ``q (n, 8, 6)`` joint
-    values [rad], ``w (n, 8)`` warning codes, written into the caller's arrays."""
+    values, ``w (n, 8)`` warning codes, written into the caller's arrays (numpy
+    allocates them: its large arrays start on huge pages, numba's would fault in page by
+    page). One thread; :func:`solve_range` is the entry point of threaded batches."""
     n = T.shape[0]
     if q.shape[0] != n or q.shape[1] != 8 or q.shape[2] != 6 or w.shape[0] != n \
             or w.shape[1] != 8:
         raise ValueError("ur.solve: q must be (n, 8, 6) and w (n, 8)")
-    if n < PARALLEL_MIN:
-        _block(T, P, 0, n, q, w)
-    else:
-        blocks = (n + BLOCK - 1) // BLOCK
-        for kb in prange(blocks):
-            _block(T, P, kb * BLOCK, min(n, (kb + 1) * BLOCK), q, w)
+    _block(T, P, 0, 0, n, q, w)
+
+
+@numba.njit(RANGE_SIG, cache=True, nogil=True)
+def solve_range(T: np.ndarray, P: np.ndarray, q: np.ndarray, w: np.ndarray, i0: int,
+                i1: int) -> int:
+    """:func:`solve` of targets ``i0 .. i1 - 1`` only (one chunk of a threaded batch,
+    shapes checked by the caller); -1."""
+    _block(T, P, 0, i0, i1, q, w)
+    return -1
+
+
+@numba.njit(CHECK_SIG, cache=True, nogil=True)
+def check_solve(A: np.ndarray, tol: float, P: np.ndarray, q: np.ndarray, w: np.ndarray,
+                i0: int, i1: int) -> int:
+    """The host's check of targets ``A[i0:i1]`` (``er_dvlp._kernels.host.check_targets``:
+    refused, or re-orthonormalised into a frame the solver sees) and :func:`solve` of
+    each accepted one, target by target in one pass; the index of the first refused
+    target (its and later answers unwritten), or -1."""
+    buf = np.empty((1, 4, 4))
+    for i in range(i0, i1):
+        if not _frame(A[i], tol, buf[0]):
+            return i
+        _block(buf, P, i, i, i + 1, q, w)
+    return -1

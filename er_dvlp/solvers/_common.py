@@ -3,13 +3,13 @@ tolerances the closed-form solvers share."""
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .._kernels import _parallel as parallel
 from ..context import current
 from ..errors import KinematicsError
 from ..robot import Robot
@@ -51,29 +51,27 @@ def put_joint_data(P: NDArray[np.float64], K: Any, robot: Robot) -> None:
     P.setflags(write=False)
 
 
-_THREADS = threading.Lock()
-
-
 def run_kernel(K: Any, T: NDArray[np.float64], P: NDArray[np.float64],
                q: NDArray[np.float64] | None = None, w: NDArray[np.int64] | None = None
                ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """``K.solve(T, P, q, w)`` for kernel module K (``CONFIGS``, ``DOFS``,
-    ``PARALLEL_MIN``): the answers of targets ``T (n, 4, 4)`` into ``q (n, CONFIGS,
-    DOFS)`` and ``w (n, CONFIGS)``, allocated here unless given (C-contiguous).
+    """The answers of targets ``T (n, 4, 4)`` by kernel module K (``CONFIGS``, ``DOFS``,
+    ``GRAIN``, ``solve``, ``solve_range``) into ``q (n, CONFIGS, DOFS)`` and ``w (n,
+    CONFIGS)``, allocated here unless given (C-contiguous).
 
-    Batches large enough to use numba's threads take turns between Python threads:
-    numba's fallback threading layer (workqueue, where neither OpenMP nor TBB is
-    installed) aborts the process when two threads launch parallel work at once. Smaller
-    batches run on the calling thread and never wait."""
+    A batch of more than one chunk (``K.GRAIN`` targets) runs on the batch threads
+    (:func:`er_dvlp._kernels._parallel.run`: one region per batch, chunks taken
+    dynamically); the answers are bit for bit those of one thread."""
     n = T.shape[0]
     if q is None or w is None:
         q = np.empty((n, K.CONFIGS, K.DOFS))
         w = np.empty((n, K.CONFIGS), dtype=np.int64)
-    if n < K.PARALLEL_MIN:
+    if n <= K.GRAIN:
         K.solve(T, P, q, w)
     else:
-        with _THREADS:
-            K.solve(T, P, q, w)
+        if q.shape != (n, K.CONFIGS, K.DOFS) or w.shape != (n, K.CONFIGS):
+            raise ValueError(f"q must be ({n}, {K.CONFIGS}, {K.DOFS}) and w ({n}, {K.CONFIGS})")
+        solve_range = K.solve_range
+        parallel.run(n, lambda i0, i1: solve_range(T, P, q, w, i0, i1), K.GRAIN)
     return q, w
 
 

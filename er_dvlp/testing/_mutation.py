@@ -281,7 +281,7 @@ from er_dvlp.solvers._common import run_kernel as _run
 from er_dvlp.solvers._common import single_and_batch as _single_and_batch
 from er_dvlp.solvers._common import targets as _targets
 
-_K = _NS(CONFIGS=CONFIGS, DOFS=DOFS, PARALLEL_MIN=PARALLEL_MIN, solve=solve)
+_K = _NS(CONFIGS=CONFIGS, DOFS=DOFS, GRAIN=GRAIN, solve=solve, solve_range=solve_range)
 
 
 def _batch(robot, T):
@@ -308,6 +308,7 @@ def kernel_plugin(kernel: str, solver: str, slot: int) -> str:
     from .._kernels import _HERE
 
     src = (_HERE / f"{kernel}.py").read_text(encoding="utf-8")
-    src = src.replace("from ._scalar import", "from er_dvlp._kernels._scalar import")
+    for dep in ("_scalar", "host"):  # the kernel's imports of its sibling modules
+        src = src.replace(f"from .{dep} import", f"from er_dvlp._kernels.{dep} import")
     src = src.replace("cache=True", "cache=False").replace("parallel=True", "parallel=False")
     return src + _KERNEL_SHIM.format(solver=solver, slot=slot)
