@@ -259,7 +259,7 @@ class Robot:
         batch = a.shape[:-1]
         Q = np.ascontiguousarray(a.reshape(-1, self.dofs))
         if not frames and not jacobian:
-            return load("chain").forward(self._packed, Q).reshape(*batch, 4, 4), None, None  # type: ignore[attr-defined]
+            return load("chain").forward_batch(self._packed, Q).reshape(*batch, 4, 4), None, None  # type: ignore[attr-defined]
         tip, before, J = load("jacobian").frames_jacobian(self._packed, Q, frames, jacobian)  # type: ignore[attr-defined]
         n = self.dofs
         return (tip.reshape(*batch, 4, 4),

@@ -128,3 +128,34 @@ def test_threaded_solver_batches_equal_one_thread(monkeypatch):
     monkeypatch.setattr(_parallel, "workers", lambda: 4)
     q2, w2 = opw.solve(r, T)
     assert q1.tobytes() == q2.tobytes() and w1.tobytes() == w2.tobytes()
+
+
+def test_threaded_forward_kinematics_equal_one_thread(monkeypatch):
+    from er_dvlp._kernels import chain
+
+    r = er.load_robot(ROBOTS / "kr125_dh.toml")
+    lo, hi = np.maximum(r.lower, -3.0), np.minimum(r.upper, 3.0)
+    Q = np.random.default_rng(2).uniform(lo, hi, (2 * chain.GRAIN + 5, r.dofs))
+    Q[chain.GRAIN + 1, 2] = np.nan  # a NaN frame in the second chunk
+    monkeypatch.setattr(_parallel, "workers", lambda: 1)
+    one = r.forward(Q)
+    monkeypatch.setattr(_parallel, "workers", lambda: 3)
+    many = r.forward(Q)
+    assert one.tobytes() == many.tobytes()
+    assert np.isnan(many[chain.GRAIN + 1]).all() and np.isfinite(many[chain.GRAIN]).all()
+    assert r.forward(Q[7]).tobytes() == many[7].tobytes()
+
+
+def test_threaded_numerical_batches_equal_one_thread(monkeypatch):
+    from er_dvlp._kernels import numerical as kernel
+    from er_dvlp.solvers import numerical as nm
+
+    r = er.load_robot(ROBOTS / "kr125_dh.toml")
+    T = _targets(r, 3 * kernel.GRAIN + 1, seed=3)
+    opt = nm.NumericalOptions(restarts=2)
+    monkeypatch.setattr(_parallel, "workers", lambda: 1)
+    one = nm.solve(r, T, np.zeros(6), opt)
+    monkeypatch.setattr(_parallel, "workers", lambda: 3)
+    many = nm.solve(r, T, np.zeros(6), opt)
+    assert one.q.tobytes() == many.q.tobytes()
+    assert one.warnings.tobytes() == many.warnings.tobytes()

@@ -16,7 +16,9 @@ out as ``(N, 4, 4)`` float64 with columns n, o, a, p. A joint vector with any in
 entry gives all-NaN outputs for that vector (its frames and its Jacobian), no exception
 and no warning.
 
-Entry point (explicit signature, ``cache=True``): :func:`forward` (TIP frames); the frame
+Entry points (explicit signature, ``cache=True``): :func:`forward` (TIP frames, one
+thread) and :func:`forward_range` (a chunk, GIL released), which :func:`forward_batch`
+runs on the batch threads for large batches; the frame
 before each motion and the geometric Jacobian are ``_kernels/jacobian.py``'s
 (``frames_jacobian``, on these helpers: a command that needs neither does not compile
 it). The per-pose helpers :func:`walk` and :func:`walk_jacobian` are
@@ -31,7 +33,9 @@ import numba as nb
 import numpy as np
 from numba import types
 
-__all__ = ["forward", "walk", "walk_jacobian"]
+from . import _parallel
+
+__all__ = ["GRAIN", "forward", "forward_batch", "forward_range", "walk", "walk_jacobian"]
 
 _RO2 = types.Array(types.float64, 2, "C", readonly=True)
 _F2 = types.Array(types.float64, 2, "C")
@@ -153,6 +157,35 @@ def _put(F, out):
     out[3, 1] = 0.0
     out[3, 2] = 0.0
     out[3, 3] = 1.0
+
+
+#: Joint vectors per chunk of a threaded batch (er_dvlp._kernels._parallel).
+GRAIN = 16384
+
+
+def forward_batch(chain, q):  # type: ignore[no-untyped-def]
+    """:func:`forward` of ``q (N, dofs)``; a batch of more than :data:`GRAIN` vectors
+    runs :func:`forward_range` on the batch threads (``er_dvlp._kernels._parallel``:
+    chunks taken dynamically; the frames are bit for bit those of one thread)."""
+    N = q.shape[0]
+    if N <= GRAIN:
+        return forward(chain, q)
+    out = np.empty((N, 4, 4))
+    _parallel.run(N, lambda i0, i1: forward_range(chain, q, out, i0, i1), GRAIN)
+    return out
+
+
+@nb.njit(types.int64(_RO2, _RO2, _F3, types.int64, types.int64), cache=True, nogil=True)
+def forward_range(chain, q, out, i0, i1):
+    """:func:`forward` of vectors ``i0 .. i1 - 1`` into ``out (N, 4, 4)`` (one chunk of a
+    threaded batch; GIL released); -1."""
+    F = np.empty((3, 4))
+    for k in range(i0, i1):
+        if walk(chain, q[k], F):
+            _put(F, out[k])
+        else:
+            out[k, :, :] = np.nan
+    return -1
 
 
 @nb.njit(_F3(_RO2, _RO2), cache=True)

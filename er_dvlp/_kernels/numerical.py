@@ -16,9 +16,11 @@ exact matrix and OK when rounded at 1e-13) nor on the rest of the batch.
 Units: mm and rad; frames 4x4 (columns n o a p); batch axis first. The robot comes in
 as the packed chain of ``er_dvlp.robot._pack_chain``.
 
-Targets run one after another on one core: ``prange`` was measured on the 2-core machine
-(16.9 s instead of 10.3 s CPU to compile cold, no batch gain while other jobs load the
-cores, and a single target 7x slower for the thread wake-up), so it is not used.
+Batches run on the batch threads of ``er_dvlp._kernels._parallel`` (chunks of
+:data:`GRAIN` targets taken dynamically, the GIL released in :func:`solve_range`); a
+batch of one chunk runs on the calling thread. ``prange`` was measured on the 2-core
+machine (16.9 s instead of 10.3 s CPU to compile cold, no batch gain while other jobs
+load the cores, and a single target 7x slower for the thread wake-up), so it is not used.
 
 Compile time (a fresh install compiles this module on its first ``ik --kin 14``): every
 compiled function that calls others is optimised and emitted again with all it calls,
@@ -38,9 +40,12 @@ import numba as nb
 import numpy as np
 from numba import types
 
+# absolute: the kit's mutation tests load this source as a plugin file
+from er_dvlp._kernels import _parallel
+
 from .chain import walk, walk_jacobian
 
-__all__ = ["solve"]
+__all__ = ["GRAIN", "solve", "solve_range"]
 
 _RO1 = types.Array(types.float64, 1, "C", readonly=True)
 _RO2 = types.Array(types.float64, 2, "C", readonly=True)
@@ -300,14 +305,36 @@ def _judge(chain, T, q, mask, F, J, e, E):
     return _residuals(e, mask)
 
 
-@nb.njit(types.Tuple((_F2, _F2))(_RO2, _RO3, _RO2, _RO1), cache=True)
-def solve(chain, T, q0, params):
+#: Targets per chunk of a threaded batch (one target takes 10 us to a few ms).
+GRAIN = 16
+
+
+def solve(chain, T, q0, params):  # type: ignore[no-untyped-def]
     """Targets T ``(N, 4, 4)`` (base -> TIP) from starts q0 ``(N, dofs)``; ``params`` is
     one float64 vector (few arguments: each costs the call time): joint weights (dofs),
     lower and upper travel limits (dofs each) [rad or mm], the mask (6), tol_trans [mm],
     tol_rot [rad], size [mm], iterations, restarts, seed. Returns the joints ``(N, dofs)``
-    and per target ``(converged 1/0, iterations, residual mm, residual rad)`` ``(N, 4)``."""
+    and per target ``(converged 1/0, iterations, residual mm, residual rad)`` ``(N, 4)``.
+
+    A batch of more than :data:`GRAIN` targets runs :func:`solve_range` on the batch
+    threads (``er_dvlp._kernels._parallel``: chunks taken dynamically); each target's
+    answer is its own, so they are bit for bit those of one thread."""
     N = T.shape[0]
+    q_out = np.empty((N, q0.shape[1]))
+    stats = np.empty((N, 4))
+    if N <= GRAIN:
+        solve_range(chain, T, q0, params, q_out, stats, 0, N)
+    else:
+        _parallel.run(N, lambda i0, i1: solve_range(chain, T, q0, params, q_out, stats,
+                                                    i0, i1), GRAIN)
+    return q_out, stats
+
+
+@nb.njit(types.int64(_RO2, _RO3, _RO2, _RO1, _F2, _F2, types.int64, types.int64),
+         cache=True, nogil=True)
+def solve_range(chain, T, q0, params, q_out, stats, i0, i1):
+    """:func:`solve` of targets ``i0 .. i1 - 1`` into ``q_out (N, dofs)`` and ``stats
+    (N, 4)`` (one chunk of a threaded batch; GIL released); -1."""
     n = q0.shape[1]
     w = params[:n].copy()  # writable, as the held weights: one type, one _lm to compile
     lo = params[n:2 * n]
@@ -320,8 +347,6 @@ def solve(chain, T, q0, params):
     iters = int(params[k0 + 3])
     restarts = int(params[k0 + 4])
     seed = int(params[k0 + 5])
-    q_out = np.empty((N, n))
-    stats = np.empty((N, 4))
     ws = (np.empty((3, 4)), np.empty((3, 4)), np.empty((6, n)), np.empty((6, n)),
           np.empty(6), np.empty(6), np.empty((3, 3)), np.empty((n, n)), np.empty(n),
           np.empty(n), np.empty(n))
@@ -340,7 +365,7 @@ def solve(chain, T, q0, params):
     w2 = np.empty(n)
     st = np.empty(1, dtype=np.uint64)
     q = np.empty(n)
-    for k in range(N):
+    for k in range(i0, i1):
         Tk = T[k]
         q0k = q0[k]
         q_best = q_out[k]
@@ -401,4 +426,4 @@ def solve(chain, T, q0, params):
         stats[k, 1] = total
         stats[k, 2] = rt
         stats[k, 3] = rr
-    return q_out, stats
+    return -1
