@@ -216,7 +216,7 @@ def compute_map(
     else:
         from ._dask import run_blocks
 
-        run_blocks(client, job, blocks, store, m, progress)
+        run_blocks(client, solve_block, job, blocks, store, m, progress)
     shape = grid.shape
     return ReachMap(
         x=grid.x, y=grid.y, z=grid.z, fraction=fraction.reshape(shape),

@@ -1,6 +1,6 @@
 """The dask scale-out: one task per block on a ``dask.distributed`` cluster.
 
-Each task carries its :class:`~._compute.Job` (robot, solver, orientations: a few kB), so
+Each task carries its job (``_compute.Job``: robot, solver, orientations: a few kB), so
 a block whose worker dies is simply run again on another worker; the scheduler does that
 on its own (a task is given up only after ``distributed.scheduler.allowed-failures``
 worker deaths, 3 by default). Results come back as they finish and are put in place.
@@ -14,16 +14,17 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from ._compute import Job, Progress, solve_block
 from ._grid import ReachError
 
 __all__ = ["NO_TRIM", "local_cluster", "run_blocks"]
 
 
-def run_blocks(client: Any, job: Job, blocks: list[tuple[int, int]],
-               store: Callable[[int, Any], None], orientations: int,
-               progress: Progress | None) -> None:
-    """Run every block on ``client``'s cluster; ``store(i, result)`` as each arrives."""
+def run_blocks(client: Any, task: Callable[[Any, int, int], Any], job: Any,
+               blocks: list[tuple[int, int]], store: Callable[[int, Any], None],
+               orientations: int, progress: Callable[[int, int], None] | None) -> None:
+    """Run ``task(job, start, stop)`` for every block on ``client``'s cluster (the map's
+    ``solve_block``, handed in: this module imports nothing of ``_compute``, which
+    imports it); ``store(i, result)`` as each arrives."""
     try:
         from distributed import as_completed
     except ImportError as exc:  # pragma: no cover - the extra is missing
@@ -32,7 +33,7 @@ def run_blocks(client: Any, job: Job, blocks: list[tuple[int, int]],
     futures = []
     index: dict[str, tuple[int, int]] = {}
     for i, (s, e) in enumerate(blocks):
-        f = client.submit(solve_block, job, s, e, key=f"reach-{job.token}-{i}", pure=False)
+        f = client.submit(task, job, s, e, key=f"reach-{job.token}-{i}", pure=False)
         futures.append(f)
         index[f.key] = (i, e - s)
     total = sum(n for _, n in index.values()) * orientations
