@@ -1,7 +1,9 @@
 """Benchmarks of er_dvlp (not tests): `python benchmarks/bench.py [section ...]`.
 
-Sections: fk, host, opw, ur, scara, helpers, plugins, start, numerical, check, peers
-(default: all). Prints one markdown table per section, with the figures that
+Sections: fk, host, opw, ur, scara, helpers, plugins, start, numerical, check, peers,
+threads (default: all). ``threads [--busy N]`` times every threaded batch path (17, 18,
+19, 15, FK, 14, a local reach map) with 1 thread and with all, on the machine as it is
+and again with N competing busy processes the benchmark starts (default 1). Prints one markdown table per section, with the figures that
 docs/performance.md records, and the machine's load (``uptime``) under each title: time
 on a quiet machine. Each figure is the median of several repeats. ``--cpu`` times with
 the calling thread's CPU clock instead of the wall clock: on a busy machine that keeps
@@ -444,10 +446,124 @@ def bench_peers() -> None:
             row(name, "not installed")
 
 
+# --- threaded batches, quiet and under load (issue 26) --------------------------------
+
+_SPIN = "while True:\n    pass\n"
+
+
+class Busy:
+    """``count`` competing busy processes (each a Python loop spinning on one core), started
+    by the benchmark for the ``with`` block and killed after it: a loaded machine."""
+
+    def __init__(self, count: int) -> None:
+        self.count = count
+        self.procs: list[subprocess.Popen[bytes]] = []
+
+    def __enter__(self) -> Busy:
+        self.procs = [subprocess.Popen([sys.executable, "-c", _SPIN]) for _ in range(self.count)]
+        time.sleep(0.3)  # let them start spinning
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for p in self.procs:
+            p.kill()
+        for p in self.procs:
+            p.wait()
+
+
+def _pair(one: Callable[[], object], many: Callable[[], object], repeat: int
+          ) -> tuple[float, float]:
+    """Median seconds of ``one`` (1 thread) and ``many`` (all threads), timed in turns
+    (one, many, one, many, ...) so that both see the same load as it drifts."""
+    a, b = [], []
+    one()
+    many()
+    for _ in range(repeat):
+        for f, out in ((one, a), (many, b)):
+            t = time.perf_counter()
+            f()
+            out.append(time.perf_counter() - t)
+    return statistics.median(a), statistics.median(b)
+
+
+def _on_threads(n: int | None, f: Callable[[], object]) -> Callable[[], object]:
+    def call() -> object:
+        before = _threads(n)
+        try:
+            return f()
+        finally:
+            _threads(before)
+    return call
+
+
+def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
+    """(name, items, unit, call) of every threaded batch path."""
+    from er_dvlp.solvers import numerical as nm
+    from er_dvlp.solvers._common import run_kernel
+
+    h17 = er.Host(ROBOTS / "kr125_universal.toml", entry_points=False)
+    h18 = er.Host(ROBOTS / "ur5_dh.toml", entry_points=False)
+    h19 = er.Host(ROBOTS / "sr6_dh.toml", entry_points=False)
+    h15 = er.Host(ROBOTS / "kr125_standard.toml", entry_points=False)
+    hdh = er.Host(ROBOTS / "kr125_dh.toml", entry_points=False)
+    n = 200_000
+    T17 = h17.robot.forward(samples(h17.robot, n))
+    T18 = h18.robot.forward(samples(h18.robot, n))
+    T19 = h19.robot.forward(samples(h19.robot, 4 * n))
+    T15 = h15.robot.forward(samples(h15.robot, n))
+    Q = samples(hdh.robot, 1_000_000)
+    m = 2000
+    T14 = hdh.robot.forward(samples(hdh.robot, m, seed=1))
+    opt = nm.NumericalOptions.from_robot(hdh.robot)
+    K, P = opw.kernel_of(h17.robot)
+    qk, wk = np.empty((n, 8, 6)), np.empty((n, 8), dtype=np.int64)
+    grid = er.reach.Grid.box([500.0, 2500.0, -1000.0, 1000.0, 0.0, 2000.0], 200.0)
+    ori = er.reach.parse_orientations("uniform:16")
+    pairs = grid.size * len(ori)
+    return [
+        ("17 host.inverse, KR 125/2", n, "poses", lambda: h17.inverse(T17, number=17)),
+        ("17 kernel alone, into arrays given", n, "poses",
+         lambda: run_kernel(K, T17, P, qk, wk)),
+        ("18 host.inverse, UR5", n, "poses", lambda: h18.inverse(T18, number=18)),
+        ("19 host.inverse, SR6", 4 * n, "poses", lambda: h19.inverse(T19, number=19)),
+        ("15 host.inverse, KR 125/2 standard", n, "poses",
+         lambda: h15.inverse(T15, number=15)),
+        ("FK Robot.forward, KR 125/2", len(Q), "poses", lambda: hdh.robot.forward(Q)),
+        ("14 numerical.solve, KR 125/2", m, "targets",
+         lambda: nm.solve(hdh.robot, T14, np.zeros(6), opt)),
+        (f"reach compute_map local, 17, {grid.size} voxels x {len(ori)}", pairs, "pairs",
+         lambda: er.reach.compute_map(h17.robot, grid, ori, number=17)),
+    ]
+
+
+def bench_threads(busy: int = 1) -> None:
+    """Each threaded batch with 1 thread and with all threads (numba's count, capped by
+    the affinity), on the machine as it is and with ``busy`` competing spinning
+    processes; ``ratio`` = all threads / 1 thread (>= 1: threads never slower)."""
+    from er_dvlp._kernels import _parallel
+
+    import er_dvlp.reach  # noqa: F401 - er.reach for the workloads
+
+    work = _thread_workloads()
+    k = _parallel.workers()
+    print(f"\n### Threaded batches: 1 thread against {k} (quiet, then {busy} busy "
+          "process(es))\n")
+    print("| batch | load | 1 thread | all threads | ratio |\n|---|---|---|---|---|")
+    for label, count in (("as it is", 0), (f"+{busy} busy", busy)):
+        with Busy(count):
+            for name, items, unit, f in work:
+                load = f"{os.getloadavg()[0]:.2f} ({label})"
+                t1, tk = _pair(_on_threads(1, f), _on_threads(None, f), repeat=5)
+                rate1, ratek = items / t1, items / tk
+                print(f"| {name} | {load} | {rate1 / 1e6:.3f} M {unit}/s | "
+                      f"{ratek / 1e6:.3f} M {unit}/s | {ratek / rate1:.2f} |")
+
+
 SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "ur": bench_ur,
             "scara": bench_scara,
             "helpers": bench_helpers, "plugins": bench_plugins, "start": bench_start,
-            "numerical": bench_numerical, "check": bench_check, "peers": bench_peers}
+            "numerical": bench_numerical, "check": bench_check, "peers": bench_peers,
+            "threads": bench_threads}
 
 if __name__ == "__main__":
     args = sys.argv[1:]
@@ -455,6 +571,11 @@ if __name__ == "__main__":
         args.remove("--cpu")
         CLOCK = time.thread_time
         print("times: CPU of the calling thread (--cpu)")
+    busy = 1
+    if "--busy" in args:
+        i = args.index("--busy")
+        busy = int(args[i + 1])
+        del args[i:i + 2]
     names = args or list(SECTIONS)
     for n in names:
-        SECTIONS[n]()
+        SECTIONS[n](busy) if n == "threads" else SECTIONS[n]()

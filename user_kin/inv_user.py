@@ -171,6 +171,64 @@ def kuka(bTt, l1z, l2z, l3z, l6z, l1x, l2x, l3x, to_model):
         _set(soln, q, warning)
 
 
+def _set_batch(q, warning):
+    """:func:`_set` of a whole batch: joints ``(N, dofs)`` and warnings ``(N,)`` in, the
+    travel-range alternatives and SWE_EXCEED applied, ``(q, warnings)`` out."""
+    q, inside = rob_kin_chk_travel_range(q)
+    solved = (warning == WARN_OK) | (warning == WARN_SINGULAR)
+    return q, np.where(solved & ~inside, WARN_SWE_EXCEED, warning)
+
+
+def kuka_batch(T, l1z, l2z, l3z, l6z, l1x, l2x, l3x, to_model):
+    """:func:`kuka` of targets ``T (N, 4, 4)`` at once, numpy over the batch (one loop
+    over the configurations, none over the targets): returns joints ``(N, configs,
+    dofs)`` and warnings ``(N, configs)``, what ``inverse_batch`` gives the host."""
+    num_configs = inq_num_configs()
+    verpolt = inq_verpolt()
+    joint_offset = inq_joint_offset()
+    px = T[:, 0, 3] - T[:, 0, 2] * l6z  # wrist centres (N,)
+    py = T[:, 1, 3] - T[:, 1, 2] * l6z
+    pz = T[:, 2, 3] - T[:, 2, 2] * l6z
+    dq2 = math.atan2(l2x, l2z)
+    dq3 = math.atan2(l3x, l3z)
+    l2 = math.hypot(l2x, l2z)
+    l3 = math.hypot(l3x, l3z)
+    size = abs(l1x) + abs(l1z) + l2 + l3
+    on_axis1 = np.hypot(px, py) < SINGULAR_TOL * size
+    n = T.shape[0]
+    q = np.empty((n, num_configs, inq_num_dofs()))
+    w = np.empty((n, num_configs), dtype=np.int64)
+    for soln in range(num_configs):
+        sign1 = 1 if soln < 4 else -1
+        sign23 = 1 if soln % 4 < 2 else -1
+        sign_ori = 1 if soln % 2 == 0 else -1
+        q1 = np.arctan2(sign1 * py, sign1 * px)
+        c1, s1 = np.cos(q1), np.sin(q1)
+        px_r = px - l1x * c1
+        py_r = py - l1x * s1
+        pz_r = pz - l1z
+        rr = np.sqrt(px_r * px_r + py_r * py_r + pz_r * pz_r)
+        unreach = (rr < abs(l3 - l2)) | (rr > abs(l2) + abs(l3))
+        beta = sssa(rr, l2, l3)
+        gamma = sssa(l3, rr, l2)
+        delta = np.arctan2(pz_r, px_r * c1 + py_r * s1)
+        q2 = 90 * RAD - delta - sign1 * sign23 * gamma - dq2
+        q3 = sign1 * sign23 * (180 * RAD - beta) + dq2 - dq3
+        R123 = R_mal_R(R_mal_R(rob_kin_rot(ROT_Z, q1), rob_kin_rot(ROT_Y, q2)),
+                       rob_kin_rot(ROT_Y, q3))
+        wrist = frame_to_vec_idx(mul_invT_T(R123, T), ROT_ZYZ)  # (N, 3)
+        q4, q5, q6 = wrist[:, 0], wrist[:, 1], wrist[:, 2]
+        if sign_ori == -1:
+            q4, q5, q6 = q4 + 180 * RAD, -q5, q6 + 180 * RAD
+        singular = on_axis1 | (np.abs(np.sin(q5)) < SINGULAR_TOL) | \
+            (np.abs(np.sin(beta)) < ELBOW_TOL)
+        warning = np.where(unreach, WARN_UNREACH, np.where(singular, WARN_SINGULAR, WARN_OK))
+        qq = np.stack([q1, q2, q3, q4, q5, q6])  # (6, N): to_model reads rows qq[k]
+        q[:, soln], w[:, soln] = _set_batch(verpolt * (to_model(qq).T + joint_offset),
+                                            warning)
+    return q, w
+
+
 def scara(bTt, l1x, l2x, l1z, l4z, base_z, to_model):
     """Both configurations of a Bosch-type SCARA (tutorial stages 01..06)."""
     num_configs = inq_num_configs()
@@ -195,6 +253,36 @@ def scara(bTt, l1x, l2x, l1z, l4z, base_z, to_model):
         qq[2] = pz - l1z - base_z - l4z
         qq[3] = np.angle(np.exp(1j * (np.arctan2(bTt[1, 0], bTt[0, 0]) - qq[0] - qq[1])))
         _set(soln, verpolt * (to_model(qq) + joint_offset), warning)
+
+
+def scara_batch(T, l1x, l2x, l1z, l4z, base_z, to_model):
+    """:func:`scara` of targets ``T (N, 4, 4)`` at once (numpy over the batch): joints
+    ``(N, configs, dofs)`` and warnings ``(N, configs)``."""
+    num_configs = inq_num_configs()
+    verpolt = inq_verpolt()
+    joint_offset = inq_joint_offset()
+    px, py, pz = T[:, 0, 3], T[:, 1, 3], T[:, 2, 3]
+    tilted = (np.hypot(T[:, 0, 2], T[:, 1, 2]) > TILT_TOL) | (T[:, 2, 2] < 0)
+    rr = np.sqrt(px * px + py * py)
+    beta = sssa(rr, l1x, l2x)
+    gamma = sssa(l2x, rr, l1x)
+    delta = np.arctan2(py, px)
+    unreach = (rr < abs(l2x - l1x)) | (rr > abs(l1x) + abs(l2x)) | tilted
+    warning = np.where(unreach, WARN_UNREACH,
+                       np.where(np.abs(np.sin(beta)) < ELBOW_TOL, WARN_SINGULAR, WARN_OK))
+    n = T.shape[0]
+    q = np.empty((n, num_configs, inq_num_dofs()))
+    w = np.empty((n, num_configs), dtype=np.int64)
+    for soln in range(num_configs):
+        sign1 = 1 if soln == 0 else -1
+        qq = np.zeros((inq_num_dofs(), n))  # rows: to_model reads qq[k]
+        qq[0] = delta - sign1 * gamma
+        qq[1] = sign1 * (180 * RAD - beta)
+        qq[2] = pz - l1z - base_z - l4z
+        qq[3] = np.angle(np.exp(1j * (np.arctan2(T[:, 1, 0], T[:, 0, 0]) - qq[0] - qq[1])))
+        q[:, soln], w[:, soln] = _set_batch(verpolt * (to_model(qq).T + joint_offset),
+                                            warning)
+    return q, w
 
 
 def universal_kuka(qq):
