@@ -3,8 +3,8 @@
 Sections: fk, host, opw, ur, scara, helpers, plugins, start, numerical, check, peers,
 threads (default: all). ``threads [--busy N]`` times every threaded batch path (17, 18,
 19, 15, FK, 14, a local reach map) with 1 thread and with all, on the machine as it is
-and again with N competing busy processes the benchmark starts (default 1). Prints one markdown table per section, with the figures that
-docs/performance.md records, and the machine's load (``uptime``) under each title: time
+and again with N competing busy processes the benchmark starts (default 1). Prints one
+markdown table per section, with the figures that docs/performance.md records, and the machine's load (``uptime``) under each title: time
 on a quiet machine. Each figure is the median of several repeats. ``--cpu`` times with
 the calling thread's CPU clock instead of the wall clock: on a busy machine that keeps
 the single-thread figures near what a quiet one gives (not for the threaded batches).
@@ -498,6 +498,7 @@ def _on_threads(n: int | None, f: Callable[[], object]) -> Callable[[], object]:
 
 def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
     """(name, items, unit, call) of every threaded batch path."""
+    from er_dvlp import reach
     from er_dvlp.solvers import numerical as nm
     from er_dvlp.solvers._common import run_kernel
 
@@ -517,8 +518,8 @@ def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
     opt = nm.NumericalOptions.from_robot(hdh.robot)
     K, P = opw.kernel_of(h17.robot)
     qk, wk = np.empty((n, 8, 6)), np.empty((n, 8), dtype=np.int64)
-    grid = er.reach.Grid.box([500.0, 2500.0, -1000.0, 1000.0, 0.0, 2000.0], 200.0)
-    ori = er.reach.parse_orientations("uniform:16")
+    grid = reach.Grid.box([500.0, 2500.0, -1000.0, 1000.0, 0.0, 2000.0], 200.0)
+    ori = reach.parse_orientations("uniform:16")
     pairs = grid.size * len(ori)
     return [
         ("17 host.inverse, KR 125/2", n, "poses", lambda: h17.inverse(T17, number=17)),
@@ -532,7 +533,7 @@ def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
         ("14 numerical.solve, KR 125/2", m, "targets",
          lambda: nm.solve(hdh.robot, T14, np.zeros(6), opt)),
         (f"reach compute_map local, 17, {grid.size} voxels x {len(ori)}", pairs, "pairs",
-         lambda: er.reach.compute_map(h17.robot, grid, ori, number=17)),
+         lambda: reach.compute_map(h17.robot, grid, ori, number=17)),
     ]
 
 
@@ -541,8 +542,6 @@ def bench_threads(busy: int = 1) -> None:
     the affinity), on the machine as it is and with ``busy`` competing spinning
     processes; ``ratio`` = all threads / 1 thread (>= 1: threads never slower)."""
     from er_dvlp._kernels import _parallel
-
-    import er_dvlp.reach  # noqa: F401 - er.reach for the workloads
 
     work = _thread_workloads()
     k = _parallel.workers()
