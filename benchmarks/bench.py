@@ -5,9 +5,10 @@ threads (default: all). ``threads [--busy N]`` times every threaded batch path (
 19, 15, FK, 14, a local reach map) with 1 thread and with all, on the machine as it is
 and again with N competing busy processes the benchmark starts (default 1). Prints one
 markdown table per section, with the figures that docs/performance.md records, and the
-machine's load (``uptime``) under each title: time on a quiet machine. Each figure is the median of several repeats. ``--cpu`` times with
-the calling thread's CPU clock instead of the wall clock: on a busy machine that keeps
-the single-thread figures near what a quiet one gives (not for the threaded batches).
+machine's load (``uptime``) under each title: time on a quiet machine. Each figure is
+the median of several repeats. ``--cpu`` times with the calling thread's CPU clock
+instead of the wall clock: on a busy machine that keeps the single-thread figures near
+what a quiet one gives (not for the threaded batches).
 """
 
 from __future__ import annotations
