@@ -361,14 +361,18 @@ def cmd_new_plugin(args: argparse.Namespace) -> int:
     folder = Path(args.dir)
     if folder.exists() and not folder.is_dir():
         raise UsageError(f"--dir {args.dir}: is a file, not a folder")
+    style = "batch" if args.batch else "numba" if args.numba else "plain"
     try:
-        path = write_plugin(args.name, args.slot, folder, force=args.force)
+        path = write_plugin(args.name, args.slot, folder, force=args.force, style=style)
     except OSError as exc:
         raise UsageError(f"--dir {args.dir}: cannot write there ({exc.strerror or exc})"
                          ) from None
     print(f"wrote {path}")
     print(f"try it:  er-dvlp ik kr125_universal --pose 1620 0 1910 0 90 0 --kin {args.slot} "
           f"--plugins {shlex.quote(str(path))}")
+    if style != "plain":
+        print(f"check it:  er-dvlp check kr125_universal --kin {args.slot} "
+              f"--plugins {shlex.quote(str(path))}")
     return 0
 
 
@@ -450,6 +454,11 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     s.add_argument("--slot", type=int, required=True, help="user kinematics slot 2..13")
     s.add_argument("--dir", default=".", help="folder to write NAME.py into")
     s.add_argument("--force", action="store_true", help="overwrite an existing file")
+    fast = s.add_mutually_exclusive_group()
+    fast.add_argument("--batch", action="store_true",
+                      help="a finished KUKA-shape solver with inverse_batch in numpy")
+    fast.add_argument("--numba", action="store_true",
+                      help="the same solver, its per-target core compiled by numba")
     s.set_defaults(func=cmd_new_plugin)
 
     if command is not None and command in sub.choices:
