@@ -84,8 +84,8 @@ BATCH = r'''"""@@NAME@@: user kinematics on slot @@SLOT@@ ("DLL #@@DLL@@").
 Written by `er-dvlp new-plugin --batch`.
 
 A finished solution in the fast style: `inverse_batch` solves every target of a batch at
-once in numpy (no Python loop over the targets, one over the 8 configurations), and
-`inverse` (one target, EASY-ROB style) is that batch of one. It solves 6-axis arms of
+once in numpy (no Python loop, neither over the targets nor over the 8 configurations),
+and `inverse` (one target, EASY-ROB style) is that batch of one. It solves 6-axis arms of
 the KUKA KR shape (axes 2 and 3 parallel, a spherical wrist) from the robot file's
 universal parameters: inq_achs_length() (z lengths) and inq_achs_offsets1() (x lengths),
 e.g. the shipped kr125_universal. Units: mm and radians (RAD = pi/180).
@@ -143,49 +143,46 @@ def _lengths():
 
 def inverse_batch(T):
     """All targets ``T (N, 4, 4)`` (base -> TIP, read-only, mm) at once: joints
-    ``(N, configs, 6)`` [rad] and warnings ``(N, configs)``."""
+    ``(N, configs, 6)`` [rad] and warnings ``(N, configs)``. Every array is (N, 8), one
+    column per configuration: no Python loop at all, so one target costs one pass too."""
     l1z, l2z, l3z, l6z, l1x, l2x, l3x = _lengths()
-    num_configs = inq_num_configs()
-    verpolt = inq_verpolt()
-    joint_offset = inq_joint_offset()
-    px = T[:, 0, 3] - T[:, 0, 2] * l6z  # wrist centres (N,)
-    py = T[:, 1, 3] - T[:, 1, 2] * l6z
-    pz = T[:, 2, 3] - T[:, 2, 2] * l6z
+    k = inq_num_configs()
+    soln = np.arange(8)[:k]  # front/back, elbow up/down, wrist no flip/flip
+    sign1 = np.where(soln < 4, 1.0, -1.0)
+    sign123 = sign1 * np.where(soln % 4 < 2, 1.0, -1.0)
+    flip = soln % 2 == 1
+    px = (T[:, 0, 3] - T[:, 0, 2] * l6z)[:, None]  # wrist centres (N, 1)
+    py = (T[:, 1, 3] - T[:, 1, 2] * l6z)[:, None]
+    pz = (T[:, 2, 3] - T[:, 2, 2] * l6z)[:, None]
     dq2 = math.atan2(l2x, l2z)
     dq3 = math.atan2(l3x, l3z)
     l2 = math.hypot(l2x, l2z)
     l3 = math.hypot(l3x, l3z)
     on_axis1 = np.hypot(px, py) < SINGULAR_TOL * (abs(l1x) + abs(l1z) + l2 + l3)
-    n = T.shape[0]
-    q = np.empty((n, num_configs, 6))
-    w = np.empty((n, num_configs), dtype=np.int64)
-    for soln in range(num_configs):  # front/back, elbow up/down, wrist no flip/flip
-        sign1 = 1 if soln < 4 else -1
-        sign23 = 1 if soln % 4 < 2 else -1
-        q1 = np.arctan2(sign1 * py, sign1 * px)
-        c1, s1 = np.cos(q1), np.sin(q1)
-        px_r, py_r, pz_r = px - l1x * c1, py - l1x * s1, pz - l1z
-        rr = np.sqrt(px_r * px_r + py_r * py_r + pz_r * pz_r)
-        unreach = (rr < abs(l3 - l2)) | (rr > l2 + l3)
-        beta = sssa(rr, l2, l3)  # elbow angle
-        gamma = sssa(l3, rr, l2)
-        delta = np.arctan2(pz_r, px_r * c1 + py_r * s1)
-        q2 = 90 * RAD - delta - sign1 * sign23 * gamma - dq2
-        q3 = sign1 * sign23 * (180 * RAD - beta) + dq2 - dq3
-        R123 = R_mal_R(R_mal_R(rob_kin_rot(ROT_Z, q1), rob_kin_rot(ROT_Y, q2)),
-                       rob_kin_rot(ROT_Y, q3))
-        wrist = frame_to_vec_idx(mul_invT_T(R123, T), ROT_ZYZ)  # (N, 3)
-        q4, q5, q6 = wrist[:, 0], wrist[:, 1], wrist[:, 2]
-        if soln % 2:  # the other wrist: q4 + 180 deg, -q5, q6 + 180 deg
-            q4, q5, q6 = q4 + 180 * RAD, -q5, q6 + 180 * RAD
-        singular = on_axis1 | (np.abs(np.sin(q5)) < SINGULAR_TOL) | \
-            (np.abs(np.sin(beta)) < ELBOW_TOL)
-        warning = np.where(unreach, WARN_UNREACH, np.where(singular, WARN_SINGULAR, WARN_OK))
-        qs = verpolt * (np.stack([q1, q2, q3, q4, q5, q6], axis=-1) + joint_offset)
-        qs, inside = rob_kin_chk_travel_range(qs)  # the +-360 deg alternative
-        q[:, soln] = qs
-        w[:, soln] = np.where((warning != WARN_UNREACH) & ~inside, WARN_SWE_EXCEED, warning)
-    return q, w
+    q1 = np.arctan2(sign1 * py, sign1 * px)  # (N, configs)
+    c1, s1 = np.cos(q1), np.sin(q1)
+    px_r, py_r, pz_r = px - l1x * c1, py - l1x * s1, pz - l1z
+    rr = np.sqrt(px_r * px_r + py_r * py_r + pz_r * pz_r)
+    unreach = (rr < abs(l3 - l2)) | (rr > l2 + l3)
+    beta = sssa(rr, l2, l3)  # elbow angle
+    gamma = sssa(l3, rr, l2)
+    delta = np.arctan2(pz_r, px_r * c1 + py_r * s1)
+    q2 = 90 * RAD - delta - sign123 * gamma - dq2
+    q3 = sign123 * (180 * RAD - beta) + dq2 - dq3
+    R123 = R_mal_R(R_mal_R(rob_kin_rot(ROT_Z, q1), rob_kin_rot(ROT_Y, q2)),
+                   rob_kin_rot(ROT_Y, q3))
+    wrist = frame_to_vec_idx(mul_invT_T(R123, T[:, None]), ROT_ZYZ)  # (N, configs, 3)
+    # the other wrist (odd configurations): q4 + 180 deg, -q5, q6 + 180 deg
+    q4 = wrist[..., 0] + np.where(flip, 180 * RAD, 0.0)
+    q5 = np.where(flip, -wrist[..., 1], wrist[..., 1])
+    q6 = wrist[..., 2] + np.where(flip, 180 * RAD, 0.0)
+    singular = on_axis1 | (np.abs(np.sin(q5)) < SINGULAR_TOL) | \
+        (np.abs(np.sin(beta)) < ELBOW_TOL)
+    warning = np.where(unreach, WARN_UNREACH, np.where(singular, WARN_SINGULAR, WARN_OK))
+    q = inq_verpolt() * (np.stack([q1, q2, q3, q4, q5, q6], axis=-1) + inq_joint_offset())
+    q, inside = rob_kin_chk_travel_range(q)  # the +-360 deg alternative
+    w = np.where((warning != WARN_UNREACH) & ~inside, WARN_SWE_EXCEED, warning)
+    return q, w.astype(np.int64)
 
 
 def inverse(bTt):

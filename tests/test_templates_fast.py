@@ -62,12 +62,12 @@ def test_batch_answers_are_the_one_target_answers(tmp_path, style):
     assert reached[10:].all() and ((ref.warnings == er.WARN_OK).any(axis=1) == reached).all()
 
 
-def test_the_batch_style_has_no_python_loop_over_targets():
+def test_the_batch_style_has_no_python_loop():
     tree = ast.parse(plugin_source("x", 5, "batch"))
     fn = next(n for n in tree.body if isinstance(n, ast.FunctionDef)
               and n.name == "inverse_batch")
-    loops = [n for n in ast.walk(fn) if isinstance(n, ast.For)]
-    assert len(loops) == 1 and ast.unparse(loops[0].iter) == "range(num_configs)"
+    loops = [n for n in ast.walk(fn) if isinstance(n, ast.For | ast.While | ast.comprehension)]
+    assert loops == []  # neither over the targets nor over the configurations
 
 
 def test_the_numba_style_compiles_its_core_with_the_cache():
