@@ -473,18 +473,25 @@ class Busy:
 
 
 def _pair(one: Callable[[], object], many: Callable[[], object], repeat: int
-          ) -> tuple[float, float]:
+          ) -> tuple[float, float, float, float]:
     """Median seconds of ``one`` (1 thread) and ``many`` (all threads), timed in turns
-    (one, many, one, many, ...) so that both see the same load as it drifts."""
-    a, b = [], []
+    (one, many, one, many, ...) so that both see the same load as it drifts, and the
+    median CPU seconds of the process (all its threads) of each."""
+    a: list[float] = []
+    b: list[float] = []
+    ca: list[float] = []
+    cb: list[float] = []
     one()
     many()
     for _ in range(repeat):
-        for f, out in ((one, a), (many, b)):
+        for f, out, cpu in ((one, a, ca), (many, b, cb)):
+            c = time.process_time()
             t = time.perf_counter()
             f()
             out.append(time.perf_counter() - t)
-    return statistics.median(a), statistics.median(b)
+            cpu.append(time.process_time() - c)
+    return (statistics.median(a), statistics.median(b), statistics.median(ca),
+            statistics.median(cb))
 
 
 def _on_threads(n: int | None, f: Callable[[], object]) -> Callable[[], object]:
@@ -548,15 +555,18 @@ def bench_threads(busy: int = 1) -> None:
     k = _parallel.workers()
     print(f"\n### Threaded batches: 1 thread against {k} (quiet, then {busy} busy "
           "process(es))\n")
-    print("| batch | load | 1 thread | all threads | ratio |\n|---|---|---|---|---|")
+    print("| batch | load | 1 thread | all threads | ratio | CPU all / CPU 1 |\n"
+          "|---|---|---|---|---|---|")
     for label, count in (("as it is", 0), (f"+{busy} busy", busy)):
         with Busy(count):
             for name, items, unit, f in work:
                 load = f"{os.getloadavg()[0]:.2f} ({label})"
-                t1, tk = _pair(_on_threads(1, f), _on_threads(None, f), repeat=5)
+                t1, tk, c1, ck = _pair(_on_threads(1, f), _on_threads(None, f), repeat=7)
                 rate1, ratek = items / t1, items / tk
                 print(f"| {name} | {load} | {rate1 / 1e6:.3f} M {unit}/s | "
-                      f"{ratek / 1e6:.3f} M {unit}/s | {ratek / rate1:.2f} |")
+                      f"{ratek / 1e6:.3f} M {unit}/s | {ratek / rate1:.2f} | "
+                      f"{ck / c1:.2f} |")
+                sys.stdout.flush()
 
 
 SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "ur": bench_ur,
