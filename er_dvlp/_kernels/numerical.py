@@ -305,8 +305,9 @@ def _judge(chain, T, q, mask, F, J, e, E):
     return _residuals(e, mask)
 
 
-#: Targets per chunk of a threaded batch (one target takes 10 us to a few ms).
-GRAIN = 16
+#: Targets per chunk of a threaded batch (one target takes 10 us to a few ms: a chunk
+#: 1 - 10 ms, so that taking one, a lock and a GIL hand-over, stays below 1 %).
+GRAIN = 128
 
 
 def solve(chain, T, q0, params):  # type: ignore[no-untyped-def]
