@@ -130,7 +130,9 @@ def call_one(host: Host, sel: Selection, T: Array) -> InverseResult:
 
 def call_batch(host: Host, sel: Selection, A: Array, progress: Progress | None
                ) -> InverseResult:
-    """A batch ``A (N, 4, 4)``: checked whole first, then solved in blocks."""
+    """A batch ``A (N, 4, 4)``: through a built-in kernel checked and solved in one pass
+    on the batch threads (:func:`_direct_batch`); through a plugin checked whole first,
+    then solved in blocks."""
     e, configs, sid, note, labels = sel.e, sel.configs, sel.sub_id, sel.note, sel.labels
     n, dofs = A.shape[0], host._dofs
     if sel.direct is not None:  # a built-in kernel: checked and solved in one pass
