@@ -51,9 +51,9 @@ def test_run_reports_progress_on_the_calling_thread_and_ends_at_n():
         calls.append((done, total, threading.get_ident()))
 
     assert _parallel.run(1000, lambda i0, i1: -1, 64, progress, threads=3) == -1
-    assert calls[-1][:2] == (1000, 1000)
+    assert [(d, t) for d, t, _ in calls] == [(min(1000, 64 * (c + 1)), 1000)
+                                             for c in range(16)]  # each boundary once
     assert all(t == main for *_, t in calls)
-    assert [d for d, *_ in calls] == sorted(d for d, *_ in calls)
 
 
 def test_a_helper_threads_exception_reaches_the_caller():

@@ -61,9 +61,9 @@ def run(n: int, work: Work, grain: int,
 
     Chunks are taken in increasing order, so once a chunk refuses an item no later chunk
     is started and every earlier one runs to its end: the lowest index is the batch's
-    first refused item. ``progress(done, n)`` is called on the calling thread after each
-    chunk it solved (``done`` counts every thread's finished chunks) and once at the end
-of a batch without refused items.
+    first refused item. ``progress(done, n)`` is called on the calling thread once per
+    chunk boundary, in order (``done`` = grain, 2 grain, ..., n: the items before it are
+    all solved), whichever thread solved the chunk; none after a refused item.
     An exception in a helper thread is raised again here once all threads stopped."""
     if n <= 0:
         return -1
@@ -79,7 +79,9 @@ of a batch without refused items.
                 progress(i1, n)
         return -1
     lock = threading.Lock()
-    state = {"next": 0, "done": 0, "bad": -1}
+    state = {"next": 0, "bad": -1}
+    finished = bytearray(chunks)  # 1 once chunk c is solved
+    reported = 0  # chunks reported to progress (on the calling thread, in order)
     errors: list[BaseException] = []
 
     def take() -> tuple[int, int] | None:
@@ -91,17 +93,22 @@ of a batch without refused items.
         i0 = c * grain
         return i0, min(n, i0 + grain)
 
-    def finish(i0: int, i1: int, bad: int) -> int:
+    def finish(i0: int, bad: int) -> None:
         with lock:
-            state["done"] += i1 - i0
+            finished[i0 // grain] = 1
             if bad >= 0 and (state["bad"] < 0 or bad < state["bad"]):
                 state["bad"] = bad
-            return state["done"]
+
+    def report() -> None:  # every chunk boundary up to which all is solved, once, in order
+        nonlocal reported
+        while reported < chunks and finished[reported]:
+            reported += 1
+            progress(min(n, reported * grain), n)  # type: ignore[misc]
 
     def helper() -> None:
         try:
             while (r := take()) is not None:
-                finish(r[0], r[1], work(r[0], r[1]))
+                finish(r[0], work(r[0], r[1]))
         except BaseException as exc:
             with lock:
                 errors.append(exc)
@@ -112,9 +119,9 @@ of a batch without refused items.
         t.start()
     try:
         while (r := take()) is not None:
-            done = finish(r[0], r[1], work(r[0], r[1]))
-            if progress is not None and done < n:
-                progress(done, n)
+            finish(r[0], work(r[0], r[1]))
+            if progress is not None and state["bad"] < 0:
+                report()
     except BaseException:
         with lock:
             state["bad"] = n if state["bad"] < 0 else state["bad"]  # stop the helpers
@@ -127,5 +134,5 @@ of a batch without refused items.
     if state["bad"] >= 0:
         return int(state["bad"])
     if progress is not None:
-        progress(n, n)
+        report()  # the chunks the helpers finished last
     return -1
