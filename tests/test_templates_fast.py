@@ -41,7 +41,13 @@ def test_the_printed_check_command_passes(tmp_path, style, slot):
 
 
 @pytest.mark.parametrize("style", ["batch", "numba"])
-def test_batch_answers_are_the_one_target_answers(tmp_path, style):
+def test_batch_answers_are_the_one_target_answers(tmp_path, monkeypatch, style):
+    import numba
+
+    # numba compiles the plugin's core now and re-reads NUMBA_NUM_THREADS when it does:
+    # an earlier test of the run may have launched its threads under another value,
+    # which numba refuses to change (as in test_solver_ur)
+    monkeypatch.setenv("NUMBA_NUM_THREADS", str(numba.config.NUMBA_NUM_THREADS))
     path = tmp_path / f"fast_{style}.py"
     path.write_text(plugin_source(f"fast_{style}", 7, style), encoding="utf-8")
     h = er.Host(shipped("tutorial", "robots", "kr125_universal.toml"), plugins=[path],
