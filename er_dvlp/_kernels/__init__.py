@@ -33,7 +33,7 @@ _LOCK = threading.RLock()  # re-entrant: a kernel module may load another at imp
 #: numba checks a cached function only against its own source file, so :func:`load`
 #: drops a module's cache when one of these files is newer than it.
 DEPENDS: dict[str, tuple[str, ...]] = {"opw": ("_scalar", "host"), "scara": ("_scalar", "host"),
-                                       "numerical": ("chain",), "jacobian": ("chain",),
+                                       "numerical": ("chain", "_lmlib"), "jacobian": ("chain",),
                                        "helpers": ("host",), "ur": ("_scalar", "host")}
 
 

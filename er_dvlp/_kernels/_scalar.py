@@ -16,10 +16,11 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 from numba import float64, int64, types
 
-__all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "atan2", "range1", "rank", "sssa_cs",
-           "wrap1"]
+__all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "Vec", "_cross", "_dot", "_rot", "_v", "atan2",
+           "range1", "rank", "sssa_cs", "wrap1"]
 
 #: Signature of a solver kernel: targets (n, 4, 4) in any layout, read-only or not, the
 #: read-only parameter array, and the arrays it writes: joint values (n, configs, dofs),
@@ -148,3 +149,34 @@ def rank(unreach: bool, inside: bool, singular: bool) -> int:
     if singular:
         return SINGULAR
     return OK
+
+
+# --- 3-vectors as tuples (solver 18's kernel) -------------------------------------
+
+Vec = tuple[float, float, float]
+
+
+@numba.njit(cache=True, inline="always")
+def _v(P: np.ndarray, at: int) -> Vec:
+    return (P[at], P[at + 1], P[at + 2])
+
+
+@numba.njit(cache=True, inline="always")
+def _dot(a: Vec, b: Vec) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+@numba.njit(cache=True, inline="always")
+def _cross(a: Vec, b: Vec) -> Vec:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+@numba.njit(cache=True, inline="always")
+def _rot(k: Vec, c: float, s: float, v: Vec) -> Vec:
+    """``rot(k, angle) v`` (Rodrigues) for a unit axis k and the angle's cosine c and
+    sine s."""
+    kv = _dot(k, v)
+    x = _cross(k, v)
+    f = kv * (1.0 - c)
+    return (c * v[0] + s * x[0] + f * k[0], c * v[1] + s * x[1] + f * k[1],
+            c * v[2] + s * x[2] + f * k[2])

@@ -21,7 +21,19 @@ import math
 import numba
 import numpy as np
 
-from ._scalar import GIMBAL_EPS, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
+from ._scalar import (
+    GIMBAL_EPS,
+    SOLVER_SIG,
+    _cross,
+    _dot,
+    _rot,
+    _v,
+    atan2,
+    range1,
+    rank,
+    sssa_cs,
+    wrap1,
+)
 from .host import _frame
 
 __all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
@@ -83,35 +95,6 @@ GRAIN = 4096
 RANGE_SIG = numba.int64(*SOLVER_SIG.args, numba.int64, numba.int64)
 CHECK_SIG = numba.int64(SOLVER_SIG.args[0], numba.float64, *SOLVER_SIG.args[1:],
                         numba.int64, numba.int64)
-
-Vec = tuple[float, float, float]
-
-
-@numba.njit(cache=True, inline="always")
-def _v(P: np.ndarray, at: int) -> Vec:
-    return (P[at], P[at + 1], P[at + 2])
-
-
-@numba.njit(cache=True, inline="always")
-def _dot(a: Vec, b: Vec) -> float:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@numba.njit(cache=True, inline="always")
-def _cross(a: Vec, b: Vec) -> Vec:
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-@numba.njit(cache=True, inline="always")
-def _rot(k: Vec, c: float, s: float, v: Vec) -> Vec:
-    """``rot(k, angle) v`` (Rodrigues) for a unit axis k and the angle's cosine c and
-    sine s."""
-    kv = _dot(k, v)
-    x = _cross(k, v)
-    f = kv * (1.0 - c)
-    return (c * v[0] + s * x[0] + f * k[0], c * v[1] + s * x[1] + f * k[1],
-            c * v[2] + s * x[2] + f * k[2])
-
 
 @numba.njit(cache=True, inline="always")
 def _angles(A: float, B: float, rhs: float, off: float) -> tuple[float, float]:
