@@ -22,9 +22,10 @@ ARMS = [ROBOTS / "kr125_dh.toml", DATA / "ur5e.urdf", DATA / "panda.urdf",
 def test_14_passes_its_own_kit_on_6_and_7_axis_arms(path):
     # failed before: ok-reaches-target at 1e-6 mm, stable-labels, straight-trace
     # ("Inconsistent results from replaying"), never-unreach-reachable on 7 axes.
-    # Run as a user runs it, in a process of its own: in the whole suite's process the
-    # Panda's tracks-path verdict once depended on what ran before (state that leaks
-    # into a run is not found yet; see the session note), which a fresh process rules out.
+    # Run as a user runs it (the CLI, in a process of its own). In the whole suite's
+    # process the Panda's tracks-path verdict once depended on what ran before:
+    # Hypothesis drew constants from the modules imported so far; the kit's search no
+    # longer does (test_kit_reproducible.py holds it).
     import json
     import subprocess
     import sys

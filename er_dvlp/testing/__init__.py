@@ -30,6 +30,7 @@ from ..host import Host
 from ..robot import Robot
 from . import _sweep, strategies
 from ._base import profile_of, restore_home, set_home
+from ._draws import process_independent_draws
 from ._report import CheckReport, PropertyResult, format_report, report_json
 from ._sweep import SweepResult, shrink
 from ._tolerance import Tolerance, for_plugin
@@ -118,7 +119,7 @@ def run_property(host: Host, number: int, prop: Property, examples: int = 100,
     @settings(max_examples=max(1, examples), database=None, deadline=None,
               derandomize=False, phases=[Phase.explicit, Phase.generate, Phase.shrink],
               print_blob=False, suppress_health_check=list(HealthCheck),
-              report_multiple_bugs=False)
+              report_multiple_bugs=False, backend="hypothesis")
     @seed(seed_)
     @given(strategy)
     def run(example: Any) -> None:
@@ -143,7 +144,8 @@ def run_property(host: Host, number: int, prop: Property, examples: int = 100,
     t0 = time.perf_counter()
     try:
         if examples > 0:
-            run()
+            with process_independent_draws():  # the same examples in any process
+                run()
     except PropertyFailed as exc:
         result.passed, result.found_in = False, "search"
         cx = holder.get("cx", exc.cx)
