@@ -16,17 +16,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ._box import sampling_box as _box
 from ._tolerance import scaled_jacobian
 
 __all__ = ["alignments", "numeric_singular", "special_values", "special_vectors"]
 
 Array = NDArray[np.float64]
-
-
-def _box(robot: Any) -> tuple[Array, Array]:
-    from .strategies import sampling_box
-
-    return sampling_box(robot)
 
 
 def _sigma(host: Any, Q: Array) -> tuple[Array, Array, Array]:

@@ -15,6 +15,7 @@ from hypothesis.extra.numpy import arrays
 from numpy.typing import NDArray
 
 from ..robot import Robot
+from ._box import sampling_box
 
 __all__ = [
     "joint_vectors",
@@ -31,15 +32,6 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-
-
-def sampling_box(robot: Robot) -> tuple[Array, Array]:
-    """The travel ranges, with +-pi (rotary) or +-1000 mm (linear) where unlimited."""
-    lo = np.where(np.isfinite(robot.lower), robot.lower,
-                  np.where(robot.rotary, -np.pi, -1000.0))
-    hi = np.where(np.isfinite(robot.upper), robot.upper,
-                  np.where(robot.rotary, np.pi, 1000.0))
-    return lo, hi
 
 
 def joint_vectors(robot: Robot, ends_bias: bool = True) -> st.SearchStrategy[Array]:
