@@ -136,8 +136,11 @@ def test_cli_check_exit_codes_and_table(tmp_path):
 
 def test_pytest_plugin_runs_the_properties_as_tests(tmp_path):
     (tmp_path / "test_mine.py").write_text(
+        "from pathlib import Path\n\n"
+        "from hypothesis.configuration import storage_directory\n\n\n"
         "def test_fixtures(er_robot, er_host, er_kin):\n"
-        "    assert er_robot.dofs == 4 and er_kin == 13\n")
+        "    assert er_robot.dofs == 4 and er_kin == 13\n"
+        "    Path('home.txt').write_text(str(storage_directory(intent_to_write=False).path))\n")
     (tmp_path / "robot.toml").write_text((ROBOTS / "sr6_dh.toml").read_text().replace(
         "bodies/", str(ROBOTS / "bodies") + "/"))
     p = subprocess.run([sys.executable, "-m", "pytest", "-v", "-p", "no:cacheprovider",
@@ -152,7 +155,9 @@ def test_pytest_plugin_runs_the_properties_as_tests(tmp_path):
     assert f"collected {n} items" in p.stdout
     assert "er[ok-reaches-target] PASSED" in p.stdout  # readable node ids
     assert not (tmp_path / ".hypothesis").exists()  # kept out of the user's folder
-    assert (tmp_path / "cache" / "er_dvlp" / "hypothesis").exists()
+    # Hypothesis' files (if it writes any) go to the user cache folder
+    assert (tmp_path / "home.txt").read_text() == str(tmp_path / "cache" / "er_dvlp"
+                                                      / "hypothesis")
     plain = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider"],
                            capture_output=True, text=True, cwd=tmp_path)
     assert "1 skipped" in plain.stdout  # no --er-robot: the fixtures skip

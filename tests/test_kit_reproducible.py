@@ -99,3 +99,38 @@ def test_the_api_and_the_cli_find_the_same_counterexamples(tmp_path):
         if r.counterexample is not None:
             assert np.array_equal(np.array(c["counterexample"]["q"]), r.counterexample.q)
             assert c["counterexample"]["config"] == r.counterexample.config
+
+
+def test_a_larger_budget_tries_the_smaller_budgets_examples_first(monkeypatch):
+    # Hypothesis shapes its first examples by the budget (a tenth of max_examples, up to
+    # 50, are kept small), so --examples 1000 drew other examples than --examples 100
+    # and could miss what the smaller run found (the 5-axis plugin's stable-labels alarm
+    # came at 100 and went at 1000). Failed before: the first examples differed.
+    for name in ("ok-reaches-target", "never-unreach-singular", "stable-labels"):
+        seen = {n: _solved(monkeypatch, examples=n, properties=[name]) for n in (8, 60, 150)}
+        for n, (_, results) in seen.items():
+            assert results[0][2] == n  # each run ends at its own budget
+        for small, large in ((8, 60), (60, 150)):
+            a, b = seen[small][0], seen[large][0]
+            assert len(b) > len(a) and b[:len(a)] == a, (name, small, large)
+
+
+def test_a_larger_budget_finds_every_failure_a_smaller_one_finds(tmp_path):
+    # the verdicts: every property a small budget fails, a larger one fails too, at the
+    # same example (so with the same counterexample)
+    bug = next(m for m in MUTANTS if m.name == "configuration count that lies (no back "
+               "configurations)")
+    plugin = tmp_path / "my_bug.py"
+    plugin.write_text(mutant_source(bug, "kuka"))
+    robot = ROBOTS / "kr125_universal.toml"
+    props = ["ok-reaches-target", "original-among-ok", "distinct-configurations",
+             "swe-exactly", "robust"]
+    runs = {n: check_kinematics(robot, 11, plugins=[plugin], entry_points=False, examples=n,
+                                seed=1, sweep=0, properties=props) for n in (5, 20, 60)}
+    failed = {n: {r.name: r.counterexample for r in rep.results if not r.passed}
+              for n, rep in runs.items()}
+    assert failed[5]  # the smallest budget finds something already
+    for small, large in ((5, 20), (20, 60)):
+        assert set(failed[small]) <= set(failed[large]), (small, large)
+        for name, cx in failed[small].items():
+            assert np.array_equal(cx.q, failed[large][name].q), name

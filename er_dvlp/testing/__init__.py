@@ -30,7 +30,7 @@ from ..host import Host
 from ..robot import Robot
 from . import _sweep, strategies
 from ._base import profile_of, restore_home, set_home
-from ._draws import process_independent_draws
+from ._draws import SEARCH_CAP, BudgetSpent, process_independent_draws
 from ._report import CheckReport, PropertyResult, format_report, report_json
 from ._sweep import SweepResult, shrink
 from ._tolerance import Tolerance, for_plugin
@@ -116,7 +116,8 @@ def run_property(host: Host, number: int, prop: Property, examples: int = 100,
     holder: dict[str, Any] = {"n": 0, "applied": 0}
     strategy = prop.strategy(host)
 
-    @settings(max_examples=max(1, examples), database=None, deadline=None,
+    # the same schedule of examples whatever the budget: the budget ends the run itself
+    @settings(max_examples=SEARCH_CAP, database=None, deadline=None,
               derandomize=False, phases=[Phase.explicit, Phase.generate, Phase.shrink],
               print_blob=False, suppress_health_check=list(HealthCheck),
               report_multiple_bugs=False, backend="hypothesis")
@@ -140,12 +141,16 @@ def run_property(host: Host, number: int, prop: Property, examples: int = 100,
         except UnsatisfiedAssumption:
             raise
         holder["applied"] += 1
+        if holder["applied"] >= examples and "cx" not in holder:
+            raise BudgetSpent  # (never while a failure shrinks)
 
     t0 = time.perf_counter()
     try:
         if examples > 0:
             with process_independent_draws():  # the same examples in any process
                 run()
+    except BudgetSpent:
+        pass  # every example of the budget applied and passed
     except PropertyFailed as exc:
         result.passed, result.found_in = False, "search"
         cx = holder.get("cx", exc.cx)

@@ -9,6 +9,15 @@ other examples, and a verdict depended on what ran before it in the process. Whi
 kit searches, that pool is empty: the examples of a seed are a function of the seed, the
 robot, the slot and the budget alone. Hypothesis' own fixed constants (0, 1, inf, ...)
 are still drawn.
+
+A larger budget runs the smaller one's examples first. Hypothesis shapes its first
+examples by ``max_examples`` (a tenth of it, at most 50, are kept small), so a run of
+1000 examples drew other ones than a run of 100 and could miss what the smaller run
+found. The kit's search therefore always asks Hypothesis for :data:`SEARCH_CAP`
+examples (the same schedule whatever the budget) and ends the run itself, with
+:class:`BudgetSpent`, once the budget's examples have applied and none failed: the first
+N examples of a run of M > N are the run of N, so a larger budget finds every failure a
+smaller one finds (at the same example, the same counterexample).
 """
 
 from __future__ import annotations
@@ -16,7 +25,17 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Iterator
 
-__all__ = ["process_independent_draws"]
+__all__ = ["SEARCH_CAP", "BudgetSpent", "process_independent_draws"]
+
+#: the ``max_examples`` every search asks Hypothesis for (above any budget the kit
+#: takes: ``--examples`` is at most 100,000); the budget itself ends the run
+SEARCH_CAP = 10**7
+
+
+class BudgetSpent(BaseException):  # noqa: N818  (not an error: the budget's end)
+    """Raised from inside a search's test function once its budget of examples applied
+    without a failure: it ends the Hypothesis run there. A BaseException, so that
+    Hypothesis does not take it for a failure of the example."""
 
 
 @contextlib.contextmanager
