@@ -64,11 +64,20 @@ class SolverProfile:
         The answer depends on the host's current joints (``inq_q_solut()``,
         ``host.move_to``): the kit restores them before every example and checks that
         the solver follows a path from where the robot stands.
+    ``label_of``
+        ``label_of(robot, q) -> k``: the configuration whose label joints ``q``
+        [rad/mm] carry, computed from the joints alone (a closed form's own definition
+        of its labels). Declared, it lets ``stable-labels`` accept a configuration that
+        changes branch where its label's defining quantity vanishes at a regular pose
+        (a 5-axis arm's "front" where the wrist point crosses axis 1), and the kit
+        checks it for meaning: every OK configuration k carries label k, and turning
+        axis 1 alone never changes a label. None: every jump of a label is a defect.
     """
 
     kind: str = CLOSED_FORM
     tolerance: tuple[float, float] | Callable[[Any], tuple[float, float]] | None = None
     uses_current_joints: bool = False
+    label_of: Callable[[Any, NDArray[np.float64]], int] | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in (CLOSED_FORM, NUMERICAL):
@@ -77,6 +86,9 @@ class SolverProfile:
         tol = self.tolerance
         if tol is not None and not callable(tol):
             _check_tolerance(tol, "SolverProfile tolerance")
+        if self.label_of is not None and not callable(self.label_of):
+            raise ValueError(f"SolverProfile label_of must be a function label_of(robot, q) "
+                             f"-> configuration, got {self.label_of!r}")
 
     @property
     def numerical(self) -> bool:

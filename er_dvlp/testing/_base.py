@@ -229,5 +229,9 @@ def brute_force(host: Host, number: int, T: Array, name: str) -> Array | None:
 
 
 def _reachable(host: Host) -> st.SearchStrategy[Any]:
-    return ers.reachable_targets(host.robot, host.forward)
+    """``(q, target)`` pairs: joints in the ranges, one in five with a wrist point or the
+    TIP on axis 1 (a special target: straight above the base)."""
+    plain = ers.reachable_targets(host.robot, host.forward)
+    axis = ers.axis_one_joint_vectors(host.robot, host).map(lambda q: (q, host.forward(q)))
+    return st.one_of(plain, plain, plain, plain, axis)
 

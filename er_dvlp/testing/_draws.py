@@ -32,7 +32,7 @@ __all__ = ["SEARCH_CAP", "BudgetSpent", "process_independent_draws"]
 SEARCH_CAP = 10**7
 
 
-class BudgetSpent(BaseException):  # noqa: N818  (not an error: the budget's end)
+class BudgetSpent(BaseException):
     """Raised from inside a search's test function once its budget of examples applied
     without a failure: it ends the Hypothesis run there. A BaseException, so that
     Hypothesis does not take it for a failure of the example."""

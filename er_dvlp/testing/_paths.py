@@ -40,10 +40,14 @@ def stable_labels(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
     assume(all(abs(x) > 1e-3 for x in dets) and len({np.sign(x) for x in dets}) == 1)
     res = [_solve(host, number, host.forward(p), "stable-labels", p) for p in path]
     size = _size(host)
+    label_of = profile_of(host, number).label_of
     for k in range(res[0].configs):
         ws = [x.warnings[k] for x in res]
         if not all(w in (int(Warn.OK),) for w in ws):
             continue
+        if label_of is not None:
+            for i, x in enumerate(res):
+                _label_means(host, number, label_of, k, x.q[k], path[i])
         for i in range(1, len(res)):
             step = _step(host, res[i].q[k], res[i - 1].q[k], size)
             if step > tol.step_rad and not _continuous(host, number, k, path[i - 1],
@@ -54,7 +58,11 @@ def stable_labels(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
                     f"configuration {k} moves continuously between neighbouring targets",
                     f"it jumps by {step:.3g} rad, and halving the step {BISECTIONS} times "
                     "does not make the jump smaller",
-                    "the configuration's label changes along a continuous path",
+                    "the configuration's label changes along a continuous path"
+                    + ("" if label_of is not None else
+                       " (a label that must flip at a regular pose, where its own "
+                       "defining quantity vanishes, is declared with "
+                       "SolverProfile(label_of=...): docs/testing.md)"),
                     {"q_before": res[i - 1].q[k], "q_config": res[i].q[k],
                      "T_before": host.forward(path[i - 1])}))
 
@@ -77,7 +85,8 @@ def _continuous(host: Host, number: int, k: int, pa: Array, qa: Array, pb: Array
     if _step(host, qa, qb, size) <= tol.step_rad:
         return True
     if depth == 0:
-        return _singular(host, qa, 1e-3) or _singular(host, qb, 1e-3)
+        return _singular(host, qa, 1e-3) or _singular(host, qb, 1e-3) or \
+            _declared_flip(host, number, k, qa, pb, qb, tol, size)
     pm = 0.5 * (pa + pb)
     res = _solve(host, number, host.forward(pm), "stable-labels", pm)
     if res.warnings[k] != Warn.OK:
@@ -85,6 +94,73 @@ def _continuous(host: Host, number: int, k: int, pa: Array, qa: Array, pb: Array
     qm = res.q[k]
     return (_continuous(host, number, k, pa, qa, pm, qm, tol, size, depth - 1)
             and _continuous(host, number, k, pm, qm, pb, qb, tol, size, depth - 1))
+
+
+def _label(label_of: Any, host: Host, q: Array) -> int | None:
+    """``label_of(robot, q)``, None where it is undefined: on the boundary between two
+    labels (a step of 1e-7 rad or mm on some axis changes it) or where it raises."""
+    try:
+        lab = int(label_of(host.robot, q))
+        for i in range(len(q)):
+            for h in (-1e-7, 1e-7):
+                e = q.copy()
+                e[i] += h
+                if int(label_of(host.robot, e)) != lab:
+                    return None
+    except Exception:
+        return None
+    return lab
+
+
+def _label_means(host: Host, number: int, label_of: Any, k: int, q: Array,
+                 qt: Array) -> None:
+    """A declared ``label_of`` means something: configuration k's joints carry label k,
+    and turning axis 1 alone (the whole arm about it) changes no label: a label is a
+    property of the arm's shape, not of where it points (a label taken from the sign of
+    a base coordinate, which trades places on a regular plane, fails here)."""
+    lab = _label(label_of, host, q)
+    if lab is None:
+        return
+    T = host.forward(qt)
+    if lab != k:
+        raise PropertyFailed(Counterexample(
+            "stable-labels", T, qt, k, f"configuration {k}'s joints carry label {k} by "
+            "the plugin's own label_of", f"label_of says {lab}",
+            "the configuration's joints do not carry its label (labels swapped?)",
+            {"q_config": q, "miss": 1.0}))
+    if not host.robot.rotary[0]:
+        return
+    for turn in (np.pi / 2, np.pi, -np.pi / 2):
+        e = q.copy()
+        e[0] += turn
+        other = _label(label_of, host, e)
+        if other is not None and other != lab:
+            raise PropertyFailed(Counterexample(
+                "stable-labels", T, qt, k, "the same label when only axis 1 turns "
+                "(a label is a property of the arm's shape)",
+                f"label_of says {other} with axis 1 turned by {np.degrees(turn):g} deg",
+                "the plugin's label_of depends on where the arm points: its labels trade "
+                "places on a regular plane through axis 1", {"q_config": q, "miss": 1.0}))
+
+
+def _declared_flip(host: Host, number: int, k: int, qa: Array, pb: Array, qb: Array,
+                   tol: Tolerance, size: float) -> bool:
+    """A jump of configuration k from qa to qb (neighbouring targets, bisected to a
+    step too small for a jump) that the plugin declares: the branch through qa goes on
+    at pb as another configuration j whose label, by the plugin's ``label_of``, is j,
+    while qa carried k: the label's own defining quantity changed sign there (a 5-axis
+    arm's "front" where the wrist point crosses axis 1). False without label_of."""
+    label_of = profile_of(host, number).label_of
+    if label_of is None or _label(label_of, host, qa) not in (k, None):
+        return False  # (None: qa lies on the boundary itself)
+    res = _solve(host, number, host.forward(pb), "stable-labels", pb)
+    for j in range(res.configs):
+        if j == k or res.warnings[j] != Warn.OK:
+            continue
+        if _step(host, res.q[j], qa, size) <= tol.step_rad and \
+                _label(label_of, host, res.q[j]) in (j, None):
+            return _label(label_of, host, qb) in (k, None)
+    return False
 
 
 def tracks_path(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
@@ -124,7 +200,9 @@ def _stable_strategy(host: Host) -> st.SearchStrategy[Any]:
     """Paths ``(q, dq)``: random short ones, biased toward zero and the range ends, and
     (one in three) sweeps of axis 1 across a plane x = 0 or y = 0 of the base, where the
     TIP (and a wrist point near it) crosses a coordinate plane: a label taken from the
-    sign of a coordinate (no singularity there) trades places on such a path."""
+    sign of a coordinate (no singularity there) trades places on such a path; and (one
+    in six) paths that carry a wrist point or the TIP across axis 1 (straight above the
+    base), where a label taken from the side of axis 1 flips."""
     r = host.robot
     span = np.where(r.rotary, 0.3, 30.0)
     step = st.tuples(*[st.floats(-float(s), float(s)) for s in span]).map(np.array)
@@ -145,7 +223,9 @@ def _stable_strategy(host: Host) -> st.SearchStrategy[Any]:
         q0[0] -= half
         return q0, dq
 
-    return st.one_of(plain, plain, across())
+    # and one in six carries a wrist point or the TIP across axis 1 (straight above
+    # the base): a label taken from the side of axis 1 flips there
+    return st.one_of(plain, plain, across(), plain, across(), ers.axis_one_crossings(r, host))
 
 
 def _azimuth_shift(host: Host, q: Array, azimuth: float) -> Array | None:

@@ -19,7 +19,8 @@ from numpy.typing import NDArray
 from ._box import sampling_box as _box
 from ._tolerance import scaled_jacobian
 
-__all__ = ["alignments", "numeric_singular", "special_values", "special_vectors"]
+__all__ = ["alignments", "axis_one", "numeric_singular", "on_axis_one", "special_values",
+           "special_vectors"]
 
 Array = NDArray[np.float64]
 
@@ -168,7 +169,7 @@ def _alignments(robot: Any, q0: Array, i: int, lo: float, hi: float) -> list[flo
 def special_vectors(host: Any, n: int, rng: np.random.Generator) -> Array:
     """``n`` joint vectors ``(n, dofs)``: each axis a special value with probability
     0.7 (else uniform in the range), half of them at a numerically found singular
-    pose with some axes set to special values."""
+    pose, a fifth with a wrist point or the TIP on axis 1 (:func:`on_axis_one`)."""
     robot = host.robot
     lo, hi = _box(robot)
     vals = special_values(host)
@@ -180,4 +181,114 @@ def special_vectors(host: Any, n: int, rng: np.random.Generator) -> Array:
     if len(S):
         half = n // 2
         Q[:half] = S[rng.integers(0, len(S), half)]
+    A, _ = on_axis_one(host)
+    if len(A):  # a fifth: a wrist point or the TIP on axis 1 (straight above the base)
+        fifth = n // 5
+        Q[n - fifth:] = A[rng.integers(0, len(A), fifth)]
     return Q
+
+
+def axis_one(host: Any) -> tuple[Array, Array] | None:
+    """Axis 1 in base coordinates: a point on it [mm] and its unit direction, found from
+    the motion axis 1 makes (a turn of 0.5 rad); None for a linear axis 1 or a plugin
+    robot (no link frames). Cached per robot."""
+    robot = host.robot
+    if robot.kinematics == "plugin" or not robot.rotary[0]:
+        return None
+
+    def build() -> tuple[Array, Array] | None:
+        lo, hi = _box(robot)
+        q = np.clip(np.zeros(robot.dofs), lo, hi)
+        qt = q.copy()
+        qt[0] += 0.5
+        A, B = robot.link_frames(np.stack([q, qt]))[:, -1]
+        M = B @ np.linalg.inv(A)  # the turn about axis 1, in base coordinates
+        R, t = M[:3, :3], M[:3, 3]
+        w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+        if np.linalg.norm(w) < 1e-6:
+            return None
+        w /= np.linalg.norm(w)
+        c = np.linalg.lstsq(np.eye(3) - R, t, rcond=1e-9)[0]
+        return c - (c @ w) * w, w
+
+    return robot.cached("conformance-axis-one", build)  # type: ignore[no-any-return]
+
+
+def _off_axis(robot: Any, Q: Array, m: int, c: Array, w: Array) -> Array:
+    """Link frame m's origin's offset from axis 1, perpendicular to it [mm], ``(n, 3)``."""
+    P = robot.link_frames(Q)[:, m, :3, 3] - c
+    return P - (P @ w)[:, None] * w
+
+
+def _axis_points(robot: Any) -> list[int]:
+    """The link frames whose origin axes 2.. move (the wrist point, the TIP, ...), each
+    place once."""
+    lo, hi = _box(robot)
+    Q = np.random.default_rng(1).uniform(lo, hi, (8, robot.dofs))
+    F = robot.link_frames(Q)[:, :, :3, 3]
+    out: list[int] = []
+    for m in range(2, robot.dofs + 2):
+        if float(np.abs(F[:, m] - F[:, 1]).max()) < 1e-9:
+            continue  # does not move with the axes after axis 1
+        if out and float(np.abs(F[:, m] - F[:, out[-1]]).max()) < 1e-9:
+            continue  # the same place as the point before
+        out.append(m)
+    return out
+
+
+def on_axis_one(host: Any, n: int = 48, seed: int = 0) -> tuple[Array, Array]:
+    """Joint vectors ``(m, dofs)`` inside the ranges at which a wrist point or the TIP
+    (a link frame's origin that axes 2.. move) lies on axis 1: straight above or below
+    the base of an arm with a vertical axis 1, where a label taken from the side of
+    axis 1 changes and a 6-axis arm has its shoulder singularity. Gauss-Newton on axes
+    2.. from ``n`` random starts per point. Also, per row, a unit joint direction
+    ``(m, dofs)`` along which that point crosses axis 1 fastest (axis 1 not moved).
+    Empty where axis 1 is linear or no point reaches it. Cached per robot."""
+    robot = host.robot
+    empty = (np.empty((0, robot.dofs)), np.empty((0, robot.dofs)))
+    ax = axis_one(host)
+    if ax is None or robot.dofs < 2:
+        return empty
+    c, w = ax
+
+    def build() -> tuple[Array, Array]:
+        rng = np.random.default_rng(seed)
+        lo, hi = _box(robot)
+        size = 1.0 + float(np.linalg.norm(robot.link_frames(np.clip(
+            np.zeros(robot.dofs), lo, hi))[-1, :3, 3] - c))
+        found, dirs = [], []
+        for m in _axis_points(robot):
+            Q = rng.uniform(lo, hi, (n, robot.dofs))
+            for _ in range(30):
+                v = _off_axis(robot, Q, m, c, w)
+                J = _axis_jacobian(robot, Q, m, c, w, v)
+                step = -(np.linalg.pinv(J, rcond=1e-9) @ v[:, :, None])[:, :, 0]
+                Q[:, 1:] = np.clip(Q[:, 1:] + np.clip(step, -0.3, 0.3), lo[1:], hi[1:])
+            v = _off_axis(robot, Q, m, c, w)
+            ok = np.linalg.norm(v, axis=1) < 1e-9 * size
+            if not ok.any():
+                continue
+            Q = Q[ok]
+            J = _axis_jacobian(robot, Q, m, c, w, v[ok])
+            _, S, Vt = np.linalg.svd(J)
+            keep = S[:, 0] > 1e-6 * size  # the point can cross axis 1 there
+            d = np.zeros((int(keep.sum()), robot.dofs))
+            d[:, 1:] = Vt[keep, 0, :]
+            found.append(Q[keep])
+            dirs.append(d)
+        if not found:
+            return empty
+        return np.concatenate(found), np.concatenate(dirs)
+
+    return robot.cached(f"conformance-axis-one-{n}-{seed}", build)  # type: ignore[no-any-return]
+
+
+def _axis_jacobian(robot: Any, Q: Array, m: int, c: Array, w: Array, v: Array,
+                   h: float = 1e-7) -> Array:
+    """d(offset from axis 1) / d(axes 2..) by forward differences, ``(n, 3, dofs - 1)``."""
+    cols = []
+    for i in range(1, robot.dofs):
+        E = Q.copy()
+        E[:, i] += h
+        cols.append((_off_axis(robot, E, m, c, w) - v) / h)
+    return np.stack(cols, axis=-1)

@@ -18,6 +18,8 @@ from ..robot import Robot
 from ._box import sampling_box
 
 __all__ = [
+    "axis_one_crossings",
+    "axis_one_joint_vectors",
     "joint_vectors",
     "opw_robots",
     "random_frames",
@@ -58,6 +60,47 @@ def reachable_targets(robot: Robot, forward: Any = None) -> st.SearchStrategy[
     ``forward`` defaults to ``robot.forward`` (pass ``host.forward`` for plugin robots)."""
     fk = forward or robot.forward
     return joint_vectors(robot).map(lambda q: (q, fk(q)))
+
+
+def axis_one_joint_vectors(robot: Robot, host: Any = None) -> st.SearchStrategy[Array]:
+    """Joint vectors ``(dofs,)`` in the ranges whose target is special by where it lies:
+    a wrist point or the TIP on axis 1 (straight above or below the base of an arm with
+    a vertical axis 1), found numerically for any arm. Nothing (an empty strategy) for
+    a linear axis 1, a plugin robot or an arm whose points never reach axis 1."""
+    from ._singular import on_axis_one
+
+    if host is None:
+        from ..host import Host
+
+        host = Host(robot, entry_points=False)
+    A, _ = on_axis_one(host)
+    if not len(A):
+        return st.nothing()
+    return st.integers(0, len(A) - 1).map(lambda i: A[i].copy())
+
+
+def axis_one_crossings(robot: Robot, host: Any = None) -> st.SearchStrategy[
+        tuple[Array, Array]]:
+    """Short joint paths ``(q, dq)`` (``q + t dq``, t in 0..1) along which a wrist point
+    or the TIP crosses axis 1 (axis 1 itself still), the crossing inside the path:
+    where a label taken from the side of axis 1 flips. Nothing where no point reaches
+    axis 1 (see :func:`axis_one_joint_vectors`)."""
+    from ._singular import on_axis_one
+
+    if host is None:
+        from ..host import Host
+
+        host = Host(robot, entry_points=False)
+    A, D = on_axis_one(host)
+    if not len(A):
+        return st.nothing()
+
+    def path(ex: tuple[int, float, float]) -> tuple[Array, Array]:
+        i, span, at = ex
+        return A[i] - at * span * D[i], span * D[i]
+
+    return st.tuples(st.integers(0, len(A) - 1), st.floats(0.04, 0.4),
+                     st.floats(0.2, 0.8)).map(path)
 
 
 def unreachable_targets(robot: Robot, forward: Any = None) -> st.SearchStrategy[Array]:
@@ -154,6 +197,7 @@ def singular_joint_vectors(robot: Robot, eps: float = 1e-9,
                                st.lists(st.booleans(), min_size=n, max_size=n))
                      .map(keep_some))
     kinds.append(special_q)
+    kinds.append(axis_one_joint_vectors(robot, host))  # a point on axis 1 (if any)
     return st.one_of(kinds)
 
 
