@@ -30,7 +30,7 @@ from ..host import Host
 from ..robot import Robot
 from . import _sweep, strategies
 from ._base import profile_of, restore_home, set_home
-from ._draws import SEARCH_CAP, BudgetSpent, process_independent_draws
+from ._draws import STAGE, BudgetSpent, process_independent_draws, stage_seed
 from ._report import CheckReport, PropertyResult, format_report, report_json
 from ._sweep import SweepResult, shrink
 from ._tolerance import Tolerance, for_plugin
@@ -116,41 +116,54 @@ def run_property(host: Host, number: int, prop: Property, examples: int = 100,
     holder: dict[str, Any] = {"n": 0, "applied": 0}
     strategy = prop.strategy(host)
 
-    # the same schedule of examples whatever the budget: the budget ends the run itself
-    @settings(max_examples=SEARCH_CAP, database=None, deadline=None,
-              derandomize=False, phases=[Phase.explicit, Phase.generate, Phase.shrink],
-              print_blob=False, suppress_health_check=list(HealthCheck),
-              report_multiple_bugs=False, backend="hypothesis")
-    @seed(seed_)
-    @given(strategy)
-    def run(example: Any) -> None:
-        restore_home(host)  # the same start joints on every example and every replay
-        holder["n"] += 1
-        if progress is not None:
-            progress(prop.name, min(holder["n"], examples), examples)
-        try:
-            prop.check(host, number, example, tol)
-        except PropertyFailed as exc:
+    def stage(seed_s: int) -> Callable[[], None]:
+        """One Hypothesis run of :data:`STAGE` examples (the same schedule in every
+        stage, whatever the budget) that the budget may end early."""
+
+        @settings(max_examples=STAGE, database=None, deadline=None,
+                  derandomize=False, phases=[Phase.explicit, Phase.generate, Phase.shrink],
+                  print_blob=False, suppress_health_check=list(HealthCheck),
+                  report_multiple_bugs=False, backend="hypothesis")
+        @seed(seed_s)
+        @given(strategy)
+        def run(example: Any) -> None:
+            restore_home(host)  # the same start joints on every example and every replay
+            holder["n"] += 1
+            if progress is not None:
+                progress(prop.name, min(holder["n"], examples), examples)
+            try:
+                prop.check(host, number, example, tol)
+            except PropertyFailed as exc:
+                holder["applied"] += 1
+                holder["cx"] = exc.cx
+                miss = float(exc.cx.extra.get("miss", 0.0))
+                worst = result.worst
+                if worst is None or miss > float(worst.extra.get("miss", 0.0)):
+                    result.worst = exc.cx
+                raise
+            except UnsatisfiedAssumption:
+                raise
             holder["applied"] += 1
-            holder["cx"] = exc.cx
-            miss = float(exc.cx.extra.get("miss", 0.0))
-            worst = result.worst
-            if worst is None or miss > float(worst.extra.get("miss", 0.0)):
-                result.worst = exc.cx
-            raise
-        except UnsatisfiedAssumption:
-            raise
-        holder["applied"] += 1
-        if holder["applied"] >= examples and "cx" not in holder:
-            raise BudgetSpent  # (never while a failure shrinks)
+            if holder["applied"] >= examples and "cx" not in holder:
+                raise BudgetSpent  # (never while a failure shrinks)
+
+        return run  # type: ignore[no-any-return]
 
     t0 = time.perf_counter()
     try:
-        if examples > 0:
-            with process_independent_draws():  # the same examples in any process
-                run()
-    except BudgetSpent:
-        pass  # every example of the budget applied and passed
+        with process_independent_draws():  # the same examples in any process
+            for s in range(-(-examples // STAGE)):  # a larger budget: further stages
+                before = holder["applied"]
+                try:
+                    stage(stage_seed(seed_, s))()
+                except BudgetSpent:
+                    break  # every example of the budget applied and passed
+                except Unsatisfiable:
+                    if holder["applied"]:
+                        break  # a later stage found nothing more
+                    raise
+                if holder["applied"] - before < STAGE:
+                    break  # Hypothesis found no more examples that apply
     except PropertyFailed as exc:
         result.passed, result.found_in = False, "search"
         cx = holder.get("cx", exc.cx)

@@ -13,11 +13,12 @@ are still drawn.
 A larger budget runs the smaller one's examples first. Hypothesis shapes its first
 examples by ``max_examples`` (a tenth of it, at most 50, are kept small), so a run of
 1000 examples drew other ones than a run of 100 and could miss what the smaller run
-found. The kit's search therefore always asks Hypothesis for :data:`SEARCH_CAP`
-examples (the same schedule whatever the budget) and ends the run itself, with
-:class:`BudgetSpent`, once the budget's examples have applied and none failed: the first
-N examples of a run of M > N are the run of N, so a larger budget finds every failure a
-smaller one finds (at the same example, the same counterexample).
+found. The kit's search therefore runs in stages of :data:`STAGE` examples, each a
+Hypothesis run with ``max_examples=STAGE`` and a seed of its own (:func:`stage_seed`;
+stage 0 the run's seed), and ends the last one itself, with :class:`BudgetSpent`, once
+the budget's examples have applied and none failed: the first N examples of a run of
+M > N are the run of N, so a larger budget finds every failure a smaller one finds (at
+the same example, the same counterexample), and the default budget is one stage.
 """
 
 from __future__ import annotations
@@ -25,11 +26,16 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Iterator
 
-__all__ = ["SEARCH_CAP", "BudgetSpent", "process_independent_draws"]
+__all__ = ["STAGE", "BudgetSpent", "process_independent_draws", "stage_seed"]
 
-#: the ``max_examples`` every search asks Hypothesis for (above any budget the kit
-#: takes: ``--examples`` is at most 100,000); the budget itself ends the run
-SEARCH_CAP = 10**7
+#: examples per stage of a search (the default budget: one stage)
+STAGE = 100
+
+
+def stage_seed(seed: int, stage: int) -> int:
+    """The Hypothesis seed of stage ``stage`` of a search with seed ``seed``: the seed
+    itself for stage 0, then seeds no run's stage 0 has (above 2**32)."""
+    return seed if stage == 0 else seed + stage * 2**32
 
 
 class BudgetSpent(BaseException):
