@@ -62,7 +62,7 @@ def stable_labels(host: Host, number: int, ex: Any, tol: Tolerance) -> None:
                     + ("" if label_of is not None else
                        " (a label that must flip at a regular pose, where its own "
                        "defining quantity vanishes, is declared with "
-                       "SolverProfile(label_of=...): docs/testing.md)"),
+                       "SolverProfile(label_of=...): er-dvlp docs testing)"),
                     {"q_before": res[i - 1].q[k], "q_config": res[i].q[k],
                      "T_before": host.forward(path[i - 1])}))
 
