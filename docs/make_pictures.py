@@ -42,6 +42,7 @@ def main() -> None:
     kuka_triangle(IMG / "tutorial_kuka_triangle.png")
     scara_triangle(IMG / "tutorial_scara_triangle.png")
     kuka_wrist(IMG / "tutorial_kuka_wrist.png")
+    layers(IMG / "architecture_layers.png")
     for p in sorted(IMG.glob("*.png")):
         print(p.relative_to(ROOT))
 
@@ -178,6 +179,63 @@ def scara_triangle(path: Path) -> None:
                  "q2 = 180 - beta", fontsize=10)
     fig.tight_layout()
     fig.savefig(path)
+    plt.close(fig)
+
+
+def layers(path: Path) -> None:
+    """docs/architecture.md: the rooms of er_dvlp by layer, bottom first, each with its
+    modules, and an arrow for every pair of rooms one imports the other (read from the
+    source by tests/test_layers.py, the test that holds the rules)."""
+    import importlib.util
+
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+    spec = importlib.util.spec_from_file_location("test_layers", ROOT / "tests" / "test_layers.py")
+    assert spec is not None and spec.loader is not None
+    tl = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tl)
+    rooms: dict[str, list[str]] = {}
+    for m in tl.MODULES:
+        rooms.setdefault(tl._layer(m)[1], []).append(m or "er_dvlp")
+    place: dict[str, tuple[float, float]] = {}
+    ranks = sorted({r for r, _, _ in tl.LAYERS})
+    fig, ax = plt.subplots(figsize=(12, 8.5))
+    for rank in ranks:
+        names = [room for r, room, _ in tl.LAYERS if r == rank]
+        for i, room in enumerate(names):
+            w = 11.0 / len(names)
+            x0, y0 = 0.5 + i * w, rank * 2.0
+            place[room] = (x0 + w / 2, y0 + 0.7)
+            ax.add_patch(FancyBboxPatch((x0 + 0.1, y0), w - 0.2, 1.4,
+                                        boxstyle="round,pad=0.05", fc="#eef3fb", ec="#3060a0"))
+            mods = sorted(m.removeprefix(f"{room}.") for m in rooms.get(room, []))
+            text = ", ".join(mods)
+            lines, cur = [], ""
+            for word in text.split(" "):
+                if len(cur) + len(word) > int(w * 11.5):
+                    lines.append(cur)
+                    cur = ""
+                cur += word + " "
+            lines.append(cur)
+            ax.text(x0 + 0.25, y0 + 1.25, f"{room} (layer {rank})", fontsize=10,
+                    fontweight="bold", va="top")
+            ax.text(x0 + 0.25, y0 + 0.95, "\n".join(lines[:5]), fontsize=6.5, va="top",
+                    family="monospace")
+    pairs = {(tl._layer(a)[1], tl._layer(b)[1]) for a, bs in tl.GRAPH.items() for b in bs}
+    for a, b in sorted(pairs):
+        if a == b:
+            continue
+        (xa, ya), (xb, yb) = place[a], place[b]
+        ax.add_patch(FancyArrowPatch((xa, ya - 0.75), (xb, yb + 0.75), arrowstyle="-|>",
+                                     mutation_scale=10, color="#888888", lw=0.8,
+                                     connectionstyle="arc3,rad=0.08"))
+    ax.set_xlim(0, 12)
+    ax.set_ylim(-0.5, max(ranks) * 2.0 + 1.8)
+    ax.axis("off")
+    ax.set_title("er_dvlp: the layers, bottom first; an arrow for each pair of rooms where "
+                 "one imports the other (always downward)", fontsize=10)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
 

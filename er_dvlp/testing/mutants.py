@@ -164,6 +164,13 @@ def plugin_source(entry_file: str) -> str:
     entry = (USER_KIN / entry_file).read_text(encoding="utf-8")
     entry = entry.replace("from . import inv_user\n", "").replace("inv_user.", "")
     entry = entry.replace("from __future__ import annotations\n", "")
+    # the mutants are bugs in the EASY-ROB style cores (kuka, scara): the file registers
+    # no inverse_batch, so the sweep's batches run that core too (the numpy batch cores
+    # of user_kin, held equal to it by tests/test_user_kin_batch.py, carry no mutant)
+    entry = entry.replace(",\n             inverse_batch=inverse_batch)", ")")
+    if "inverse_batch=" in entry:
+        raise ValueError(f"{entry_file}: its registration changed; plugin_source could "
+                         "not take out inverse_batch")
     return core + "\n\n" + entry
 
 
@@ -176,15 +183,12 @@ def mutant_source(m: Mutant | None, family: str = "kuka") -> str:
         if m.old not in NUMERICAL_PLUGIN:
             raise ValueError(f"mutant {m.name!r}: text not found in NUMERICAL_PLUGIN")
         return NUMERICAL_PLUGIN.replace(m.old, m.new)
-    core = (USER_KIN / "inv_user.py").read_text(encoding="utf-8")
-    entry = (USER_KIN / ENTRY[family]).read_text(encoding="utf-8")
-    entry = entry.replace("from . import inv_user\n", "").replace("inv_user.", "")
-    entry = entry.replace("from __future__ import annotations\n", "")
+    src = plugin_source(ENTRY[family])
     if m is not None:
-        if m.old not in core:
+        if m.old not in src:
             raise ValueError(f"mutant {m.name!r}: text not found in inv_user.py")
-        core = core.replace(m.old, m.new)
-    return core + "\n\n" + entry
+        src = src.replace(m.old, m.new)
+    return src
 
 
 def kill_rate(examples: int = 100, seed: int = 0, sweep: int = 10000,
