@@ -1,0 +1,528 @@
+"""Built-in 16 - General 6R, all solutions: every configuration (up to 16) of a 6R arm
+with two consecutive axes that meet, by subproblems and a 1-D search.
+
+The family: six rotary axes, two consecutive ones (k, k+1) meeting in one point O, and,
+among the three axes that follow k+1 round the closed loop (see below), two consecutive
+ones that meet or are parallel; no other condition on lengths, twists or offsets. The
+FANUC CRX and ABB GoFa CRB 15000 (axes 1 and 2 meet, 2 || 3, and more), the UR family and
+arms with a shoulder or elbow offset are in it. A robot outside it is refused with a
+KinematicsError saying which condition fails and by how much (:func:`applies`).
+
+The method (IK-Geo's subproblem decomposition, Elias and Wen 2022, written anew for this
+package in numpy, batch-first), per target T:
+
+1. the arm as a product of exponentials from its forward kinematics at q = 0:
+   ``T = E1(q1) .. E6(q6) M``, ``Ei`` the turn about axis i (direction w_i, point p_i);
+2. the loop ``E1 .. E6 = G = T M^-1`` is opened just before the meeting pair (k, k+1):
+   ``Ek .. E6 E'1 .. E'(k-1) = G`` (the axes after the cut moved by ``G^-1``); call the
+   loop's axes 1..6 from here on, axes 1 and 2 meeting in O;
+3. ``E1 E2`` keeps O in place, so ``E3 E4 E5 E6 u = O`` with ``u = G^-1 O``: three
+   equations in four angles. The search angle (loop axis 6, or 3) is sampled on
+   :data:`SAMPLES` points of [-pi, pi); for each sample the other three follow in closed
+   form (a circle equation ``A cos + B sin = C`` for the axis that moves first, then the
+   two-axis subproblem of the meeting or parallel pair): four branches;
+4. what is left, ``R_H = E1 E2`` (a turn about O), must be a turn about axis 1 times one
+   about axis 2: ``w1 . R_H w2 = w1 . w2``. Its roots along each branch (sign changes,
+   refined by regula falsi, and folds where two branches end) are the solutions; q1 and
+   q2 follow by the one-axis subproblem;
+5. every candidate is finished by Newton on the full 6-D error of the robot's own
+   forward kinematics, deduplicated (1e-6 rad), and called OK only when its forward
+   kinematics meets the target to :data:`OK_POS` mm and :data:`OK_ROT` rad.
+
+Warnings: Unreach > SWE Exceed > Singular > OK. An answer is Singular where two
+solutions merge: where the arm's Jacobian there (positions divided by the robot's size)
+has a smallest singular value below :data:`SINGULAR_TOL` (a double root of step 4); it is
+then on target to :data:`REACH_TOL` mm. Joint values lie in [-pi, pi), or on the +-360 deg
+alternative inside the travel range; an answer outside the range is SWE Exceed. The
+configurations are the solutions found, sorted by their joint values (q1 first); the
+slots after the last are Unreach (all zero joints). A target with none is Unreach in all.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..errors import KinematicsError
+from ..hookspecs import hookimpl
+from ..robot import Robot
+from ._common import REACH_TOL, single_and_batch, targets
+
+__all__ = ["CONFIG_LABELS", "CONFIGS", "NAME", "NUMBER", "Plan", "applies", "plan", "solve"]
+
+NUMBER = 16
+NAME = "General 6R, all solutions"
+CONFIGS = 16
+CONFIG_LABELS = tuple(f"solution {i + 1}" for i in range(CONFIGS))
+
+Array = NDArray[np.float64]
+
+#: Samples of the search angle on [-pi, pi).
+SAMPLES = 256
+#: Family checks: sines of angles between axes, distances as a fraction of the size.
+GEOM_TOL = 1e-9
+#: An OK answer's forward kinematics meets its target to this [mm] and [rad].
+OK_POS, OK_ROT = 1e-9, 1e-12
+#: Smallest singular value of the scaled Jacobian below which an answer is Singular.
+SINGULAR_TOL = 1e-6
+#: Two answers closer than this in every joint [rad] are one.
+SAME_TOL = 1e-6
+#: Newton iterations on a candidate.
+NEWTON_STEPS = 12
+#: A local minimum of |residual| below this along a branch is tried as a double root.
+TOUCH_TOL = 1e-2
+#: Regula falsi steps on a sign change of the residual.
+FALSI_STEPS = 10
+_RANGE_EPS = 1e-9  # as er_dvlp._kernels._scalar.RANGE_EPS
+
+
+@dataclass(frozen=True)
+class Plan:
+    """How solver 16 takes one robot: the arm as exponentials at q = 0 and the cut."""
+
+    w: Array        # (6, 3) axis directions, base frame at q = 0 (turning with +q)
+    p: Array        # (6, 3) a point on each axis [mm]
+    M: Array        # (4, 4) TIP at q = 0
+    size: float     # length scale [mm]
+    k: int          # the meeting pair is (k, k+1), 0-based: the loop starts at axis k
+    O: Array        # the point where axes k and k+1 meet [mm]
+    search: int     # loop position searched: 5 (the last) or 2
+    inner: tuple[int, int, int]  # loop positions (a, b, c) of the closed-form subproblem
+    reverse: bool   # the subproblem runs the axes backwards (angles negated)
+    kind: str       # "meet" or "parallel": how axes a and b lie
+    Q: Array        # where a and b meet (kind "meet"), or their direction ("parallel")
+    order: tuple[int, ...]  # loop position j -> axis index (k + j) % 6
+
+
+def applies(robot: Robot) -> str | None:
+    """None if solver 16 takes ``robot``, otherwise the reason (with how far off)."""
+    try:
+        plan(robot)
+    except KinematicsError as exc:
+        return str(getattr(exc, "why", exc))
+    return None
+
+
+def plan(robot: Robot) -> Plan:
+    """The robot's plan (cached on the robot), or a KinematicsError saying why not."""
+    return robot.cached("general6r-plan", lambda: _plan(robot))  # type: ignore[no-any-return]
+
+
+def _refuse(robot: Robot, why: str) -> KinematicsError:
+    exc = KinematicsError(
+        f"{robot.name}: solver {NUMBER} does not apply ({why}); it needs six rotary axes, "
+        "two consecutive ones meeting, and two consecutive ones meeting or parallel among "
+        "the next three: use 14 (numerical) or a plugin")
+    exc.why = why  # type: ignore[attr-defined]
+    return exc
+
+
+def _line_gap(w1: Array, p1: Array, w2: Array, p2: Array) -> tuple[float, float]:
+    """(sin of the angle, distance [mm]) between two lines."""
+    c = np.cross(w1, w2)
+    s = float(np.linalg.norm(c))
+    d = p2 - p1
+    if s < GEOM_TOL:
+        return s, float(np.linalg.norm(d - (d @ w1) * w1))
+    return s, abs(float(d @ c)) / s
+
+
+def _meet(w1: Array, p1: Array, w2: Array, p2: Array) -> Array:
+    """The point where two meeting lines meet (midpoint of the closest points)."""
+    c = np.cross(w1, w2)
+    cc = c @ c
+    d = p2 - p1
+    t1 = np.cross(d, w2) @ c / cc
+    t2 = np.cross(d, w1) @ c / cc
+    return 0.5 * ((p1 + t1 * w1) + (p2 + t2 * w2))
+
+
+def _plan(robot: Robot) -> Plan:
+    if robot.kinematics == "plugin":
+        raise _refuse(robot, "its forward kinematics comes from a plugin")
+    if robot.dofs != 6:
+        raise _refuse(robot, f"it has {robot.dofs} axes, not 6")
+    if not np.all(robot.rotary):
+        raise _refuse(robot, "not every axis is rotary")
+    q0 = np.zeros(6)
+    M = robot.forward(q0)
+    J = robot.jacobian(q0)
+    w = J[3:].T.copy()
+    w /= np.linalg.norm(w, axis=1)[:, None]
+    # v_i = w_i x (o_tip - p_i)  ->  a point on axis i: o_tip + w_i x v_i
+    p = M[:3, 3] + np.cross(w, J[:3].T)
+    size = float(max(1.0, np.abs(p - p[0]).max() + np.linalg.norm(M[:3, 3] - p[0])))
+    tol = GEOM_TOL * size
+    gaps = []
+    best: tuple[float, Plan] | None = None
+    for k in range(5):
+        s, d = _line_gap(w[k], p[k], w[k + 1], p[k + 1])
+        gaps.append(f"{k + 1}-{k + 2}: {d:.3g} mm" if s >= GEOM_TOL else
+                    f"{k + 1}-{k + 2}: parallel")
+        if s < GEOM_TOL or d > tol:
+            continue
+        O = _meet(w[k], p[k], w[k + 1], p[k + 1])
+        order = tuple((k + j) % 6 for j in range(6))
+        for search, inner_fwd in ((5, (2, 3, 4)), (2, (3, 4, 5))):
+            for reverse in (False, True):
+                a, b, c = inner_fwd[::-1] if reverse else inner_fwd
+                ia, ib, ic = order[a], order[b], order[c]
+                lo = min(order[j] for j in inner_fwd)
+                if max(order[j] for j in inner_fwd) - lo != 2:
+                    continue  # the three straddle the cut: their geometry hangs on T
+                sab, dab = _line_gap(w[ia], p[ia], w[ib], p[ib])
+                if sab < GEOM_TOL:
+                    kind, Q = "parallel", w[ia].copy()
+                    quality = float(np.linalg.norm(np.cross(w[ic], w[ia])))
+                elif dab <= tol:
+                    kind, Q = "meet", _meet(w[ia], p[ia], w[ib], p[ib])
+                    quality = float(np.linalg.norm(np.cross(p[ic] - Q, w[ic]))) / size
+                else:
+                    continue
+                quality = min(quality, s)
+                if quality > 1e-6 and (best is None or quality > best[0] + 1e-9):
+                    best = (quality, Plan(w, p, M, size, k, O, search, (a, b, c),
+                                          reverse, kind, Q, order))
+    if best is None:
+        if not any("mm" in g and float(g.split(": ")[1].split()[0]) <= tol for g in gaps):
+            raise _refuse(robot, "no two consecutive axes meet (closest: "
+                          + ", ".join(gaps) + ")")
+        raise _refuse(robot, "no two consecutive axes meet or are parallel among the three "
+                      "after a meeting pair")
+    return best[1]
+
+
+# --- vector helpers, batch-first on (..., 3) ----------------------------------------------
+
+def _dot(a: Array, b: Array) -> Array:
+    return np.einsum("...i,...i->...", a, b)
+
+
+def _rot(w: Array, t: Array, v: Array) -> Array:
+    """Rodrigues: v turned by angle t about unit w."""
+    c, s = np.cos(t)[..., None], np.sin(t)[..., None]
+    return v * c + np.cross(w, v) * s + w * (_dot(w, v)[..., None] * (1.0 - c))
+
+
+def _turn(w: Array, p: Array, t: Array, x: Array) -> Array:
+    """Point x turned by t about the axis (w, p)."""
+    return p + _rot(w, t, x - p)
+
+
+def _rotm(w: Array, t: Array) -> Array:
+    """Rotation matrices (..., 3, 3) about unit w by t."""
+    c, s = np.cos(t)[..., None, None], np.sin(t)[..., None, None]
+    K = np.zeros(np.broadcast_shapes(w.shape, t.shape + (3,)) + (3,))
+    w = np.broadcast_to(w, K.shape[:-1])
+    K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
+    K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = w[..., 2], -w[..., 1], w[..., 0]
+    return np.eye(3) + s * K + (1.0 - c) * (K @ K)
+
+
+def _trig(a: Array, w: Array, z: Array) -> tuple[Array, Array, Array]:
+    """``a . rot(w, t) z = A cos t + B sin t + C``: (A, B, C)."""
+    C = _dot(a, w) * _dot(w, z)
+    return _dot(a, z) - C, _dot(z, np.cross(a, w)), C
+
+
+def _roots(A: Array, B: Array, d: Array) -> tuple[Array, Array, Array]:
+    """The two t of ``A cos t + B sin t = d`` and where they exist."""
+    r = np.hypot(A, B)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        x = d / r
+    ok = np.abs(x) <= 1.0
+    phi = np.arctan2(B, A)
+    delta = np.arccos(np.clip(x, -1.0, 1.0))
+    return phi + delta, phi - delta, ok
+
+
+def _sp1(w: Array, u: Array, v: Array) -> Array:
+    """The turn about w that takes u's direction across w to v's."""
+    return np.arctan2(_dot(w, np.cross(u, v)), _dot(u, v) - _dot(w, u) * _dot(w, v))
+
+
+def _inner(pl: Plan, W: Array, P: Array, Q: Array, x: Array, y: Array
+           ) -> tuple[Array, Array]:
+    """``Ea(ta) Eb(tb) Ec(tc) x = y`` for the plan's axes (a, b, c): angles (..., 4, 3)
+    as (ta, tb, tc) and validity (..., 4); branch = 2 * (root of tc) + (second root)."""
+    a, b, c = pl.inner
+    wa, wb, wc = W[..., a, :], W[..., b, :], W[..., c, :]
+    pa, pb, pc = P[..., a, :], P[..., b, :], P[..., c, :]
+    z = x - pc
+    if pl.kind == "meet":
+        A, B, C = _trig(pc - Q, wc, z)
+        rhs = 0.5 * (_dot(y - Q, y - Q) - _dot(pc - Q, pc - Q) - _dot(z, z)) - C
+    else:
+        n = Q
+        A, B, C = _trig(n, wc, z)
+        rhs = _dot(n, y - pa) - _dot(n, pc - pa) - C
+    tc1, tc2, okc = _roots(A, B, rhs)
+    shape = x.shape[:-1]
+    out = np.zeros(shape + (4, 3))
+    ok = np.zeros(shape + (4,), bool)
+    for i, tc in enumerate((tc1, tc2)):
+        xc = _turn(wc, pc, tc, x)
+        if pl.kind == "meet":
+            u, v = xc - Q, y - Q
+            cab = _dot(wa, wb)
+            s2 = 1.0 - cab * cab
+            x1 = (_dot(wa, v) - cab * _dot(wb, u)) / s2
+            x2 = (_dot(wb, u) - cab * _dot(wa, v)) / s2
+            c0 = x1[..., None] * wa + x2[..., None] * wb
+            rem = _dot(u, u) - _dot(c0, c0)
+            x3 = np.sqrt(np.maximum(rem, 0.0) / s2)
+            wab = np.cross(wa, wb)
+            for j, sg in enumerate((1.0, -1.0)):
+                cc = c0 + (sg * x3)[..., None] * wab
+                tb = _sp1(wb, u, cc)
+                ta = _sp1(wa, cc, v)
+                out[..., 2 * i + j, :] = np.stack([ta, tb, tc], axis=-1)
+                ok[..., 2 * i + j] = okc & (rem >= 0.0)
+        else:
+            n = Q
+            d = pb - pa
+            d = d - _dot(d, n)[..., None] * n
+            zb = xc - pb
+            zp = zb - _dot(zb, n)[..., None] * n
+            yp = y - pa
+            yp = yp - _dot(yp, n)[..., None] * n
+            A2, B2, C2 = _trig(d, wb, zp)
+            rhs2 = 0.5 * (_dot(yp, yp) - _dot(d, d) - _dot(zp, zp)) - C2
+            tb1, tb2, okb = _roots(A2, B2, rhs2)
+            for j, tb in enumerate((tb1, tb2)):
+                yb = _turn(wb, pb, tb, xc)
+                ta = _sp1(wa, yb - pa, y - pa)
+                out[..., 2 * i + j, :] = np.stack([ta, tb, tc], axis=-1)
+                ok[..., 2 * i + j] = okc & okb
+    return out, ok
+
+
+def _branch(pl: Plan, W: Array, P: Array, RG: Array, u: Array, Qp: Array, t: Array
+            ) -> tuple[Array, Array, Array]:
+    """For search angles t (..., ): the loop's six angles (..., 4, 6) on the four
+    branches, the residual (..., 4) and validity (..., 4). W, P, RG, u broadcast."""
+    O = pl.O
+    s = pl.search
+    if s == 5:
+        v = _turn(W[..., 5, :], P[..., 5, :], t, u)
+        x, y = (O + 0 * v, v) if pl.reverse else (v, O + 0 * v)
+    else:
+        yy = _turn(W[..., 2, :], P[..., 2, :], -t, O + 0 * u)
+        x, y = (yy, u + 0 * yy) if pl.reverse else (u + 0 * yy, yy)
+    ang, ok = _inner(pl, W, P, Qp, x, y)
+    if pl.reverse:
+        ang = -ang
+    a, b, c = pl.inner
+    th = np.zeros(ang.shape[:-1] + (6,))
+    th[..., a], th[..., b], th[..., c] = ang[..., 0], ang[..., 1], ang[..., 2]
+    th[..., s] = t[..., None]
+    R = np.broadcast_to(np.eye(3), th.shape[:-1] + (3, 3))
+    for j in (2, 3, 4, 5):
+        R = R @ _rotm(W[..., None, j, :], th[..., j])
+    RH = RG[..., None, :, :] @ np.swapaxes(R, -1, -2)
+    w0, w1 = W[..., None, 0, :], W[..., None, 1, :]
+    Rw1 = np.einsum("...ij,...j->...i", RH, w1 + 0 * RH[..., 0])
+    f = _dot(w0, Rw1) - _dot(w0, w1)
+    th[..., 0] = _sp1(w0, w1, Rw1)
+    R1 = _rotm(w0, -th[..., 0]) @ RH
+    e = np.cross(w1, _pick(w1))
+    e = e / np.linalg.norm(e, axis=-1, keepdims=True)
+    th[..., 1] = _sp1(w1, e, np.einsum("...ij,...j->...i", R1, e + 0 * R1[..., 0]))
+    return th, f, ok
+
+
+def _pick(w: Array) -> Array:
+    """A direction not parallel to unit w (..., 3)."""
+    return np.where(np.abs(w[..., :1]) < 0.9, np.array([1.0, 0.0, 0.0]),
+                    np.array([0.0, 1.0, 0.0]))
+
+
+def _loop(pl: Plan, T: Array) -> tuple[Array, Array, Array, Array, Array]:
+    """Per target: the loop's axes W (N, 6, 3), points P (N, 6, 3), R_G (N, 3, 3),
+    u = G^-1 O (N, 3) and the subproblem's point or direction Q (N, 3), moved by G^-1
+    with its axes when they lie after the cut."""
+    Minv = np.linalg.inv(pl.M)
+    G = T @ Minv
+    RG, tG = G[:, :3, :3], G[:, :3, 3]
+    RGt = np.swapaxes(RG, 1, 2)
+    n = T.shape[0]
+    W = np.zeros((n, 6, 3))
+    P = np.zeros((n, 6, 3))
+    for j, i in enumerate(pl.order):
+        if i >= pl.k:
+            W[:, j], P[:, j] = pl.w[i], pl.p[i]
+        else:
+            W[:, j] = pl.w[i] @ RG  # R_G^T w
+            P[:, j] = np.einsum("nij,nj->ni", RGt, pl.p[i] - tG)
+    u = np.einsum("nij,nj->ni", RGt, pl.O - tG)
+    Q = np.broadcast_to(pl.Q, (n, 3))
+    if pl.order[pl.inner[0]] < pl.k:
+        Q = pl.Q @ RG if pl.kind == "parallel" else np.einsum("nij,nj->ni", RGt, pl.Q - tG)
+    return W, P, RG, u, Q
+
+
+def _candidates(pl: Plan, T: Array) -> tuple[Array, Array]:
+    """Candidate joint vectors (M, 6) (axis order) and their target index (M,)."""
+    n = T.shape[0]
+    W, P, RG, u, Q = _loop(pl, T)
+    grid = -np.pi + 2.0 * np.pi * np.arange(SAMPLES) / SAMPLES
+    t = np.broadcast_to(grid, (n, SAMPLES))
+    th, f, ok = _branch(pl, W[:, None], P[:, None], RG[:, None], u[:, None], Q[:, None],
+                        t)          # (n, S, 4, 6), (n, S, 4)
+    nxt = np.roll(np.arange(SAMPLES), -1)
+    prv = np.roll(np.arange(SAMPLES), 1)
+    f1, ok1 = f[:, nxt], ok[:, nxt]
+    cross = ok & ok1 & (np.sign(f) != np.sign(f1))
+    # a fold: two branches end between samples with residuals of opposite signs
+    folds = np.zeros_like(ok)
+    for flip in (1, 2):
+        other = np.arange(4) ^ flip
+        fo, oko = f[..., other], ok[..., other]
+        end = ~ok1 | ~ok[:, prv]
+        folds |= ok & oko & end & (np.sign(f) != np.sign(fo))
+    af = np.abs(f)
+    touch = ok & ok1 & ok[:, prv] & (af <= af[:, nxt]) & (af < af[:, prv]) & \
+        (af < TOUCH_TOL) & ~cross & ~cross[:, prv]
+    out_th, out_i = [], []
+    # sign changes: regula falsi along the branch, then the loop angles there
+    ti, si, bi = np.nonzero(cross)
+    if ti.size:
+        lo_t = grid[si]
+        hi_t = lo_t + 2.0 * np.pi / SAMPLES
+        flo, fhi = f[ti, si, bi], f1[ti, si, bi]
+        Wc, Pc, RGc, uc, Qc = W[ti], P[ti], RG[ti], u[ti], Q[ti]
+        sel = np.arange(ti.size)
+        best = th[ti, si, bi]
+        side = np.zeros(ti.size)
+        for _ in range(FALSI_STEPS):
+            with np.errstate(invalid="ignore", divide="ignore"):
+                tm = np.where(fhi != flo, lo_t - flo * (hi_t - lo_t) / (fhi - flo),
+                              0.5 * (lo_t + hi_t))
+            tm = np.where(np.isfinite(tm), tm, 0.5 * (lo_t + hi_t))
+            thm, fm, okm = _branch(pl, Wc, Pc, RGc, uc, Qc, tm)
+            fm, okm, thm = fm[sel, bi], okm[sel, bi], thm[sel, bi]
+            best = np.where(okm[:, None], thm, best)
+            left = np.sign(fm) == np.sign(flo)
+            # Illinois: halve the kept end's value when the same end is kept twice
+            lo_t = np.where(okm & left, tm, lo_t)
+            hi_t = np.where(okm & ~left, tm, hi_t)
+            new_side = np.where(left, 1.0, -1.0)
+            fhi = np.where(okm & left, np.where(side == 1.0, 0.5 * fhi, fhi), fhi)
+            flo = np.where(okm & ~left, np.where(side == -1.0, 0.5 * flo, flo), flo)
+            flo = np.where(okm & left, fm, flo)
+            fhi = np.where(okm & ~left, fm, fhi)
+            side = new_side
+        out_th.append(best)
+        out_i.append(ti)
+    ti, si, bi = np.nonzero(folds | touch)
+    if ti.size:
+        out_th.append(th[ti, si, bi])
+        out_i.append(ti)
+    if not out_th:
+        return np.zeros((0, 6)), np.zeros(0, np.int64)
+    lth = np.concatenate(out_th)
+    idx = np.concatenate(out_i)
+    q = np.zeros_like(lth)
+    q[:, list(pl.order)] = lth
+    return q, idx
+
+
+def _error(robot: Robot, q: Array, T: Array, size: float) -> tuple[Array, Array, Array]:
+    """6-D error (M, 6) (mm / size, rad), |position error| [mm], |rotation error| [rad]."""
+    F = robot.forward(q)
+    dp = T[:, :3, 3] - F[:, :3, 3]
+    E = T[:, :3, :3] @ np.swapaxes(F[:, :3, :3], 1, 2)
+    om = 0.5 * np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0],
+                         E[:, 1, 0] - E[:, 0, 1]], axis=1)
+    tr = np.clip((np.trace(E, axis1=1, axis2=2) - 1.0) * 0.5, -1.0, 1.0)
+    sn = np.linalg.norm(om, axis=1)
+    ang = np.arctan2(sn, tr)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        scale = np.where(sn > 1e-300, ang / sn, 1.0)
+    om = om * scale[:, None]
+    return (np.concatenate([dp / size, om], axis=1), np.linalg.norm(dp, axis=1), ang)
+
+
+def _newton(robot: Robot, q: Array, T: Array, size: float) -> Array:
+    for _ in range(NEWTON_STEPS):
+        e, dp, da = _error(robot, q, T, size)
+        J = robot.jacobian(q)
+        J[:, :3] /= size
+        step = np.einsum("nij,nj->ni", np.linalg.pinv(J, rcond=1e-13), e)
+        done = (dp <= 0.1 * OK_POS) & (da <= 0.1 * OK_ROT)
+        q = np.where(done[:, None], q, q + step)
+    return q
+
+
+def _range(robot: Robot, q: Array) -> tuple[Array, Array]:
+    """Joint values wrapped into [-pi, pi), or the +-360 alternative inside the travel
+    range (er_dvlp._kernels._scalar.range1): (values, inside)."""
+    v = q - 2.0 * np.pi * np.floor((q + np.pi) / (2.0 * np.pi))
+    lo, hi = robot.lower, robot.upper
+    inside = (v >= lo - _RANGE_EPS) & (v <= hi + _RANGE_EPS)
+    fin = np.isfinite(lo)
+    with np.errstate(invalid="ignore"):
+        alt = np.where(fin, lo + np.mod(v - lo, 2.0 * np.pi), v)
+        alt = np.where(fin & (alt - 2.0 * np.pi >= lo - _RANGE_EPS), alt - 2.0 * np.pi, alt)
+        ok_alt = fin & (alt <= hi + _RANGE_EPS)
+    use = ~inside & ok_alt
+    return np.where(use, alt, v), np.all(inside | use, axis=-1)
+
+
+def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
+    """All solutions of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) -> ``q (N, 16, 6)``
+    joint values [rad] and ``warnings (N, 16)`` (see the module). One target is a batch
+    of one; the answers of a target do not depend on the rest of the batch."""
+    pl = plan(robot)
+    T = targets(robot, bTt, NUMBER)
+    n = T.shape[0]
+    q_out = np.zeros((n, CONFIGS, 6))
+    w_out = np.full((n, CONFIGS), 1, dtype=np.int64)  # Unreach
+    if n == 0:
+        return q_out, w_out
+    good = np.all(np.isfinite(T.reshape(n, 16)), axis=1)
+    qc, idx = _candidates(pl, np.where(good[:, None, None], T, np.eye(4)))
+    keep = good[idx]
+    qc, idx = qc[keep], idx[keep]
+    if idx.size == 0:
+        return q_out, w_out
+    qc = _newton(robot, qc, T[idx], pl.size)
+    e, dp, da = _error(robot, qc, T[idx], pl.size)
+    J = robot.jacobian(qc)
+    J[:, :3] /= pl.size
+    smin = np.linalg.svd(J, compute_uv=False)[:, -1]
+    fine = np.isfinite(dp) & np.isfinite(da)
+    on = fine & (dp <= OK_POS) & (da <= OK_ROT)
+    near = fine & (dp <= REACH_TOL) & (da <= REACH_TOL / pl.size)
+    singular = smin < SINGULAR_TOL
+    use = on | (near & singular)
+    qc, idx, dp, singular = qc[use], idx[use], dp[use], singular[use] | ~on[use]
+    qv, inside = _range(robot, qc)
+    wrapped = np.angle(np.exp(1j * qc))
+    # per target: unique answers (the closest to its target first), sorted by joints
+    order = np.lexsort((dp, idx))
+    for i in np.unique(idx):
+        rows = order[idx[order] == i]
+        chosen: list[int] = []
+        for r in rows:
+            if all(np.abs(np.angle(np.exp(1j * (wrapped[r] - wrapped[c])))).max() > SAME_TOL
+                   for c in chosen):
+                chosen.append(int(r))
+        chosen = chosen[:CONFIGS]
+        chosen.sort(key=lambda r: tuple(qv[r]))
+        for slot, r in enumerate(chosen):
+            q_out[i, slot] = qv[r]
+            w_out[i, slot] = 3 if not inside[r] else (2 if singular[r] else 0)
+    return q_out, w_out
+
+
+inverse, inverse_batch = single_and_batch(solve)
+
+
+@hookimpl
+def er_register_kinematics(register: Any) -> None:
+    register(slot=NUMBER, name=NAME, inverse=inverse, configs=CONFIGS,
+             inverse_batch=inverse_batch, labels=CONFIG_LABELS)
