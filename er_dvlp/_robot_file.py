@@ -294,8 +294,8 @@ def _parse(data: Mapping[str, Any], path: Path | None, *,
         if not 0 <= sub_id <= 99:
             raise inv.err("sub_id", f"must be 0..99, got {sub_id}")
         configs = inv.integer("configs", 1)
-        if not 0 <= configs <= 8:
-            raise inv.err("configs", f"must be 0..8, got {configs}")
+        if not 0 <= configs <= (16 if number == 16 else 8):  # 16: every solution of a 6R arm
+            raise inv.err("configs", f"must be 0..8 (0..16 for solver 16), got {configs}")
         inverse = InverseSelection(number, sub_id, configs)
 
     base = _frame_table(top.sub("base"))

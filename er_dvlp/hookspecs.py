@@ -26,7 +26,8 @@ import numpy as np
 import pluggy
 from numpy.typing import NDArray
 
-__all__ = ["CLOSED_FORM", "NUMERICAL", "PROJECT", "ForwardFn", "InverseFn", "Register",
+__all__ = ["ALL_SOLUTIONS", "CLOSED_FORM", "NUMERICAL",
+           "PROJECT", "ForwardFn", "InverseFn", "Register",
            "SolverProfile", "hookimpl", "hookspec"]
 
 PROJECT = "er_dvlp"
@@ -44,6 +45,9 @@ InverseBatchFn = Callable[[NDArray[np.float64]], "tuple[NDArray[np.float64], NDA
 
 CLOSED_FORM = "closed-form"
 NUMERICAL = "numerical"
+#: Every solution of a target from the target alone, in an order that is no label (built-in
+#: 16: the solutions of a general 6R arm have no names that hold along every path).
+ALL_SOLUTIONS = "all-solutions"
 
 
 @dataclass(frozen=True)
@@ -53,7 +57,9 @@ class SolverProfile:
 
     ``kind``
         ``"closed-form"`` (the default: every configuration of a target, from the
-        target alone) or ``"numerical"`` (one answer, found by iterating from a start).
+        target alone), ``"numerical"`` (one answer, found by iterating from a start) or
+        ``"all-solutions"`` (every solution of a target from the target alone, sorted,
+        with no label that keeps its meaning along a path).
     ``tolerance``
         ``(mm, rad)``: how close an OK answer is to its target by the solver's own
         promise, or a callable ``tolerance(robot) -> (mm, rad)`` when it depends on the
@@ -71,9 +77,9 @@ class SolverProfile:
     uses_current_joints: bool = False
 
     def __post_init__(self) -> None:
-        if self.kind not in (CLOSED_FORM, NUMERICAL):
-            raise ValueError(f"SolverProfile kind must be {CLOSED_FORM!r} or {NUMERICAL!r}, "
-                             f"got {self.kind!r}")
+        if self.kind not in (CLOSED_FORM, NUMERICAL, ALL_SOLUTIONS):
+            raise ValueError(f"SolverProfile kind must be {CLOSED_FORM!r}, {NUMERICAL!r} or "
+                             f"{ALL_SOLUTIONS!r}, got {self.kind!r}")
         tol = self.tolerance
         if tol is not None and not callable(tol):
             _check_tolerance(tol, "SolverProfile tolerance")

@@ -51,6 +51,10 @@ def config_labels(number: int, configs: int) -> list[str]:
         from .solvers import ur
 
         return list(ur.CONFIG_LABELS)
+    if configs == 16 and number == 16:
+        from .solvers import general6r
+
+        return list(general6r.CONFIG_LABELS)
     if configs == 2 and number in (12, 13, 19):
         return list(scara.CONFIG_LABELS)
     return [f"cfg {k}" for k in range(configs)]

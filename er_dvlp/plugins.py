@@ -155,9 +155,10 @@ class Registry:
             if e.forward is not None and e.slot in USER_SLOTS:
                 raise PluginError(f"{who}: slot {e.slot} uses the host's forward kinematics; "
                                   f"only a slot from 16 to {MAX_SLOT} may bring forward=")
+        most = 16 if e.builtin else 8  # built-in 16 gives every solution of a 6R arm
         if isinstance(e.configs, bool) or not isinstance(e.configs, int) or \
-                not 0 <= e.configs <= 8:
-            raise PluginError(f"{who}: slot {e.slot}: configs must be an integer 0..8, "
+                not 0 <= e.configs <= most:
+            raise PluginError(f"{who}: slot {e.slot}: configs must be an integer 0..{most}, "
                               f"got {e.configs!r}")
         if not isinstance(e.name, str) or not e.name:
             raise PluginError(f"{who}: slot {e.slot}: name must be a non-empty string")

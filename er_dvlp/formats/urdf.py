@@ -427,4 +427,9 @@ def _detect(robot: Robot) -> InverseSelection:
         scara.geometry(robot)
         return InverseSelection(19, 0, 2)
     except KinematicsError:
-        return InverseSelection(14, 0, 1)
+        pass
+    from ..solvers import general6r  # the lead moves this into the registry
+
+    if general6r.applies(robot) is None:
+        return InverseSelection(general6r.NUMBER, 0, general6r.CONFIGS)
+    return InverseSelection(14, 0, 1)

@@ -47,16 +47,29 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..errors import KinematicsError
-from ..hookspecs import hookimpl
+from ..hookspecs import ALL_SOLUTIONS, SolverProfile, hookimpl
 from ..robot import Robot
+from ..warnings import Warn
 from ._common import REACH_TOL, single_and_batch, targets
 
-__all__ = ["CONFIG_LABELS", "CONFIGS", "NAME", "NUMBER", "Plan", "applies", "plan", "solve"]
+__all__ = [
+    "CONFIGS",
+    "CONFIG_LABELS",
+    "NAME",
+    "NUMBER",
+    "PROFILE",
+    "Plan",
+    "applies",
+    "plan",
+    "solve",
+]
 
 NUMBER = 16
 NAME = "General 6R, all solutions"
 CONFIGS = 16
 CONFIG_LABELS = tuple(f"solution {i + 1}" for i in range(CONFIGS))
+#: The kit's profile: every solution from the target alone, sorted, no labels.
+PROFILE = SolverProfile(ALL_SOLUTIONS)
 
 Array = NDArray[np.float64]
 
@@ -74,8 +87,13 @@ SAME_TOL = 1e-6
 NEWTON_STEPS = 12
 #: A local minimum of |residual| below this along a branch is tried as a double root.
 TOUCH_TOL = 1e-2
+#: Fixed starts of the fall-back Newton runs for a target the search found nothing for
+#: (special poses where the search degenerates, e.g. a search axis through O).
+FALLBACK_STARTS = 64
 #: Regula falsi steps on a sign change of the residual.
-FALSI_STEPS = 10
+FALSI_STEPS = 12
+#: Samples of a closer look around a fold or a touch (over two coarse steps).
+ZOOM = 33
 _RANGE_EPS = 1e-9  # as er_dvlp._kernels._scalar.RANGE_EPS
 
 
@@ -215,7 +233,7 @@ def _turn(w: Array, p: Array, t: Array, x: Array) -> Array:
 def _rotm(w: Array, t: Array) -> Array:
     """Rotation matrices (..., 3, 3) about unit w by t."""
     c, s = np.cos(t)[..., None, None], np.sin(t)[..., None, None]
-    K = np.zeros(np.broadcast_shapes(w.shape, t.shape + (3,)) + (3,))
+    K = np.zeros((*np.broadcast_shapes(w.shape, (*t.shape, 3)), 3))
     w = np.broadcast_to(w, K.shape[:-1])
     K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
     K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = w[..., 2], -w[..., 1], w[..., 0]
@@ -261,8 +279,8 @@ def _inner(pl: Plan, W: Array, P: Array, Q: Array, x: Array, y: Array
         rhs = _dot(n, y - pa) - _dot(n, pc - pa) - C
     tc1, tc2, okc = _roots(A, B, rhs)
     shape = x.shape[:-1]
-    out = np.zeros(shape + (4, 3))
-    ok = np.zeros(shape + (4,), bool)
+    out = np.zeros((*shape, 4, 3))
+    ok = np.zeros((*shape, 4), bool)
     for i, tc in enumerate((tc1, tc2)):
         xc = _turn(wc, pc, tc, x)
         if pl.kind == "meet":
@@ -316,10 +334,10 @@ def _branch(pl: Plan, W: Array, P: Array, RG: Array, u: Array, Qp: Array, t: Arr
     if pl.reverse:
         ang = -ang
     a, b, c = pl.inner
-    th = np.zeros(ang.shape[:-1] + (6,))
+    th = np.zeros((*ang.shape[:-1], 6))
     th[..., a], th[..., b], th[..., c] = ang[..., 0], ang[..., 1], ang[..., 2]
     th[..., s] = t[..., None]
-    R = np.broadcast_to(np.eye(3), th.shape[:-1] + (3, 3))
+    R = np.broadcast_to(np.eye(3), (*th.shape[:-1], 3, 3))
     for j in (2, 3, 4, 5):
         R = R @ _rotm(W[..., None, j, :], th[..., j])
     RH = RG[..., None, :, :] @ np.swapaxes(R, -1, -2)
@@ -364,63 +382,92 @@ def _loop(pl: Plan, T: Array) -> tuple[Array, Array, Array, Array, Array]:
     return W, P, RG, u, Q
 
 
+def _falsi(pl: Plan, L: tuple[Array, ...], ti: Array, bi: Array, lo: Array, hi: Array,
+           flo: Array, fhi: Array, best: Array) -> Array:
+    """Regula falsi (Illinois) on branch bi of target ti between lo and hi, where the
+    residual changes sign: the loop angles (M, 6) at the root (``best`` where a step
+    leaves the branch's domain)."""
+    W, P, RG, u, Q = (x[ti] for x in L)
+    sel = np.arange(ti.size)
+    side = np.zeros(ti.size)
+    for _ in range(FALSI_STEPS):
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tm = lo - flo * (hi - lo) / (fhi - flo)
+        tm = np.where(np.isfinite(tm) & (tm >= lo) & (tm <= hi), tm, 0.5 * (lo + hi))
+        thm, fm, okm = _branch(pl, W, P, RG, u, Q, tm)
+        fm, okm, thm = fm[sel, bi], okm[sel, bi], thm[sel, bi]
+        best = np.where(okm[:, None], thm, best)
+        left = np.sign(fm) == np.sign(flo)
+        keep_lo = okm & left   # the root lies in (tm, hi)
+        keep_hi = okm & ~left  # the root lies in (lo, tm)
+        fhi = np.where(keep_lo & (side == 1.0), 0.5 * fhi, fhi)
+        flo = np.where(keep_hi & (side == -1.0), 0.5 * flo, flo)
+        lo, flo = np.where(keep_lo, tm, lo), np.where(keep_lo, fm, flo)
+        hi, fhi = np.where(keep_hi, tm, hi), np.where(keep_hi, fm, fhi)
+        side = np.where(keep_lo, 1.0, np.where(keep_hi, -1.0, 0.0))
+    return best
+
+
+def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array
+          ) -> tuple[list[Array], list[Array]]:
+    """Roots on the grids ``t (M, S)`` of targets ti (M,): sign changes (refined),
+    folds, touches and domain ends with a small residual. Returns loop-angle candidates
+    and their target indices."""
+    W, P, RG, u, Q = (x[ti][:, None] for x in L)
+    th, f, ok = _branch(pl, W, P, RG, u, Q, t)  # (M, S, 4, 6), (M, S, 4)
+    S = t.shape[1]
+    cyclic = S == SAMPLES
+    nxt = np.roll(np.arange(S), -1)
+    prv = np.roll(np.arange(S), 1)
+    f1, ok1, okp = f[:, nxt], ok[:, nxt], ok[:, prv]
+    if not cyclic:
+        ok1 = ok1.copy()
+        okp = okp.copy()
+        ok1[:, -1] = False
+        okp[:, 0] = False
+    cross = ok & ok1 & (np.sign(f) != np.sign(f1))
+    end = ok & (~ok1 | ~okp)
+    fold = np.zeros_like(ok)
+    for flip in (1, 2):
+        other = np.arange(4) ^ flip
+        fold |= end & ok[..., other] & (np.sign(f) != np.sign(f[..., other]))
+    af = np.abs(f)
+    # a local minimum of |f| below the curvature there: a double root, or two close ones
+    curv = np.abs(f1 - 2.0 * f + f[:, prv])
+    touch = ok & ok1 & okp & (af <= af[:, nxt]) & (af < af[:, prv]) & (af <= curv) & \
+        (af < TOUCH_TOL)
+    small_end = end & (af < TOUCH_TOL)
+    out_th, out_i = [], []
+    m, si, bi = np.nonzero(cross)
+    if m.size:
+        t1 = t[m, nxt[si]]
+        if cyclic:
+            t1 = np.where(nxt[si] == 0, t1 + 2.0 * np.pi, t1)
+        out_th.append(_falsi(pl, L, ti[m], bi, t[m, si], t1, f[m, si, bi],
+                             f1[m, si, bi], th[m, si, bi]))
+        out_i.append(ti[m])
+    m, si, bi = np.nonzero(fold | touch | small_end)
+    if m.size:
+        out_th.append(th[m, si, bi])
+        out_i.append(ti[m])
+    if cyclic and m.size:
+        # look closer where the coarse grid may hide two roots or a root by a fold
+        step = t[0, 1] - t[0, 0]
+        zoom = np.linspace(-step, step, ZOOM)
+        zt = t[m, si][:, None] + zoom
+        zi, _zb = ti[m], bi
+        zth, zidx = _scan(pl, L, zi, zt)
+        out_th += zth
+        out_i += zidx
+    return out_th, out_i
+
+
 def _candidates(pl: Plan, T: Array) -> tuple[Array, Array]:
     """Candidate joint vectors (M, 6) (axis order) and their target index (M,)."""
     n = T.shape[0]
-    W, P, RG, u, Q = _loop(pl, T)
+    L = _loop(pl, T)
     grid = -np.pi + 2.0 * np.pi * np.arange(SAMPLES) / SAMPLES
-    t = np.broadcast_to(grid, (n, SAMPLES))
-    th, f, ok = _branch(pl, W[:, None], P[:, None], RG[:, None], u[:, None], Q[:, None],
-                        t)          # (n, S, 4, 6), (n, S, 4)
-    nxt = np.roll(np.arange(SAMPLES), -1)
-    prv = np.roll(np.arange(SAMPLES), 1)
-    f1, ok1 = f[:, nxt], ok[:, nxt]
-    cross = ok & ok1 & (np.sign(f) != np.sign(f1))
-    # a fold: two branches end between samples with residuals of opposite signs
-    folds = np.zeros_like(ok)
-    for flip in (1, 2):
-        other = np.arange(4) ^ flip
-        fo, oko = f[..., other], ok[..., other]
-        end = ~ok1 | ~ok[:, prv]
-        folds |= ok & oko & end & (np.sign(f) != np.sign(fo))
-    af = np.abs(f)
-    touch = ok & ok1 & ok[:, prv] & (af <= af[:, nxt]) & (af < af[:, prv]) & \
-        (af < TOUCH_TOL) & ~cross & ~cross[:, prv]
-    out_th, out_i = [], []
-    # sign changes: regula falsi along the branch, then the loop angles there
-    ti, si, bi = np.nonzero(cross)
-    if ti.size:
-        lo_t = grid[si]
-        hi_t = lo_t + 2.0 * np.pi / SAMPLES
-        flo, fhi = f[ti, si, bi], f1[ti, si, bi]
-        Wc, Pc, RGc, uc, Qc = W[ti], P[ti], RG[ti], u[ti], Q[ti]
-        sel = np.arange(ti.size)
-        best = th[ti, si, bi]
-        side = np.zeros(ti.size)
-        for _ in range(FALSI_STEPS):
-            with np.errstate(invalid="ignore", divide="ignore"):
-                tm = np.where(fhi != flo, lo_t - flo * (hi_t - lo_t) / (fhi - flo),
-                              0.5 * (lo_t + hi_t))
-            tm = np.where(np.isfinite(tm), tm, 0.5 * (lo_t + hi_t))
-            thm, fm, okm = _branch(pl, Wc, Pc, RGc, uc, Qc, tm)
-            fm, okm, thm = fm[sel, bi], okm[sel, bi], thm[sel, bi]
-            best = np.where(okm[:, None], thm, best)
-            left = np.sign(fm) == np.sign(flo)
-            # Illinois: halve the kept end's value when the same end is kept twice
-            lo_t = np.where(okm & left, tm, lo_t)
-            hi_t = np.where(okm & ~left, tm, hi_t)
-            new_side = np.where(left, 1.0, -1.0)
-            fhi = np.where(okm & left, np.where(side == 1.0, 0.5 * fhi, fhi), fhi)
-            flo = np.where(okm & ~left, np.where(side == -1.0, 0.5 * flo, flo), flo)
-            flo = np.where(okm & left, fm, flo)
-            fhi = np.where(okm & ~left, fm, fhi)
-            side = new_side
-        out_th.append(best)
-        out_i.append(ti)
-    ti, si, bi = np.nonzero(folds | touch)
-    if ti.size:
-        out_th.append(th[ti, si, bi])
-        out_i.append(ti)
+    out_th, out_i = _scan(pl, L, np.arange(n), np.broadcast_to(grid, (n, SAMPLES)))
     if not out_th:
         return np.zeros((0, 6)), np.zeros(0, np.int64)
     lth = np.concatenate(out_th)
@@ -446,12 +493,17 @@ def _error(robot: Robot, q: Array, T: Array, size: float) -> tuple[Array, Array,
     return (np.concatenate([dp / size, om], axis=1), np.linalg.norm(dp, axis=1), ang)
 
 
-def _newton(robot: Robot, q: Array, T: Array, size: float) -> Array:
-    for _ in range(NEWTON_STEPS):
+def _newton(robot: Robot, q: Array, T: Array, size: float, steps: int = NEWTON_STEPS
+            ) -> Array:
+    """Newton (pseudo-inverse) on the 6-D error from q (M, 6) toward targets T (M, 4, 4);
+    a step is at most 0.5 rad per joint (fall-back starts from afar)."""
+    for _ in range(steps):
         e, dp, da = _error(robot, q, T, size)
         J = robot.jacobian(q)
         J[:, :3] /= size
         step = np.einsum("nij,nj->ni", np.linalg.pinv(J, rcond=1e-13), e)
+        big = np.abs(step).max(axis=1, keepdims=True)
+        step = np.where(big > 0.5, step * (0.5 / np.maximum(big, 1e-300)), step)
         done = (dp <= 0.1 * OK_POS) & (da <= 0.1 * OK_ROT)
         q = np.where(done[:, None], q, q + step)
     return q
@@ -480,17 +532,32 @@ def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     T = targets(robot, bTt, NUMBER)
     n = T.shape[0]
     q_out = np.zeros((n, CONFIGS, 6))
-    w_out = np.full((n, CONFIGS), 1, dtype=np.int64)  # Unreach
+    w_out = np.full((n, CONFIGS), int(Warn.UNREACH), dtype=np.int64)
     if n == 0:
         return q_out, w_out
     good = np.all(np.isfinite(T.reshape(n, 16)), axis=1)
     qc, idx = _candidates(pl, np.where(good[:, None, None], T, np.eye(4)))
     keep = good[idx]
     qc, idx = qc[keep], idx[keep]
+    qc = _newton(robot, qc, T[idx], pl.size)
+    q_out, w_out = _answers(robot, pl, T, qc, idx, q_out, w_out)
+    empty = good & np.all(w_out == int(Warn.UNREACH), axis=1)
+    if empty.any():  # the search degenerated: Newton from fixed starts
+        ti = np.repeat(np.nonzero(empty)[0], FALLBACK_STARTS)
+        starts = np.random.default_rng(16).uniform(-np.pi, np.pi, (FALLBACK_STARTS, 6))
+        qf = np.tile(starts, (int(empty.sum()), 1))
+        qf = _newton(robot, qf, T[ti], pl.size, steps=4 * NEWTON_STEPS)
+        q_out, w_out = _answers(robot, pl, T, qf, ti, q_out, w_out)
+    return q_out, w_out
+
+
+def _answers(robot: Robot, pl: Plan, T: Array, qc: Array, idx: Array, q_out: Array,
+             w_out: NDArray[np.int64]) -> tuple[Array, NDArray[np.int64]]:
+    """Finished candidates qc of targets idx into the answer arrays: the ones on target,
+    deduplicated, ranged, sorted, with their warnings."""
     if idx.size == 0:
         return q_out, w_out
-    qc = _newton(robot, qc, T[idx], pl.size)
-    e, dp, da = _error(robot, qc, T[idx], pl.size)
+    _e, dp, da = _error(robot, qc, T[idx], pl.size)
     J = robot.jacobian(qc)
     J[:, :3] /= pl.size
     smin = np.linalg.svd(J, compute_uv=False)[:, -1]
@@ -515,7 +582,8 @@ def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
         chosen.sort(key=lambda r: tuple(qv[r]))
         for slot, r in enumerate(chosen):
             q_out[i, slot] = qv[r]
-            w_out[i, slot] = 3 if not inside[r] else (2 if singular[r] else 0)
+            w_out[i, slot] = int(Warn.SWE_EXCEED if not inside[r] else
+                                 Warn.SINGULAR if singular[r] else Warn.OK)
     return q_out, w_out
 
 
@@ -525,4 +593,4 @@ inverse, inverse_batch = single_and_batch(solve)
 @hookimpl
 def er_register_kinematics(register: Any) -> None:
     register(slot=NUMBER, name=NAME, inverse=inverse, configs=CONFIGS,
-             inverse_batch=inverse_batch, labels=CONFIG_LABELS)
+             inverse_batch=inverse_batch, labels=CONFIG_LABELS, profile=PROFILE)

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from ..errors import ErDvlpError, PluginCrashError, RangeWarning
 from ..frames import rotation_angle
-from ..hookspecs import CLOSED_FORM, NUMERICAL, SolverProfile
+from ..hookspecs import ALL_SOLUTIONS, CLOSED_FORM, NUMERICAL, SolverProfile
 from ..host import Host
 from ..warnings import Warn
 from . import _tolerance as tp
@@ -54,7 +54,7 @@ class PropertyFailed(AssertionError):  # noqa: N818  (a failed property, not an 
         super().__init__(f"{cx.property}: expected {cx.expected}, got {cx.got} ({cx.error})")
 
 
-BOTH = (CLOSED_FORM, NUMERICAL)
+BOTH = (CLOSED_FORM, NUMERICAL, ALL_SOLUTIONS)  # every kind
 
 
 @dataclass(frozen=True)

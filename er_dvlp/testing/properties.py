@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from ..errors import ErDvlpError, PluginCrashError
 from ..frames import travel_range_alternative
-from ..hookspecs import CLOSED_FORM, NUMERICAL
+from ..hookspecs import ALL_SOLUTIONS, CLOSED_FORM, NUMERICAL
 from ..host import Host
 from ..warnings import Warn
 from . import _tolerance as tp
@@ -416,14 +416,15 @@ PROPERTIES: dict[str, Property] = {p.name: p for p in [
              ok_on_any_target),
     Property("original-among-ok", "the joints that made a target are among the OK "
              "configurations (modulo 360 deg) when the plugin claims them all",
-             _reachable, original_among_ok, (CLOSED_FORM,),
+             _reachable, original_among_ok, (CLOSED_FORM, ALL_SOLUTIONS),
              "a numerical solver gives one answer, not every configuration"),
     Property("distinct-configurations", "the configurations are different joint vectors",
-             _reachable, distinct_configurations, (CLOSED_FORM,),
+             _reachable, distinct_configurations, (CLOSED_FORM, ALL_SOLUTIONS),
              "a numerical solver gives one answer"),
     Property("stable-labels", "configuration k keeps its meaning along a continuous path",
              _stable_strategy, stable_labels, (CLOSED_FORM,),
-             "a numerical solver has no configurations to label (tracks-path instead)"),
+             "a numerical solver has no configurations to label (tracks-path instead); "
+             "an all-solutions solver's are its solutions in order, no labels"),
     Property("converges-nearby", "from start joints next to a solution, OK and near them",
              _nearby_strategy, converges_nearby, (NUMERICAL,),
              "a closed form does not start from the current joints"),
@@ -446,5 +447,6 @@ PROPERTIES: dict[str, Property] = {p.name: p for p in [
     Property("near-path", "along the same straight lines solved with near= the step before, "
              "the configuration stays the robot's own and the TCP follows the line",
              _trace_strategy, near_path, (CLOSED_FORM,),
-             "a numerical solver has no configuration labels to keep (tracks-path instead)"),
+             "a numerical solver has no configuration labels to keep (tracks-path instead); "
+             "an all-solutions solver's configurations are no labels"),
 ]}
