@@ -94,6 +94,12 @@ FALLBACK_STARTS = 64
 FALSI_STEPS = 12
 #: Samples of a closer look around a fold or a touch (over two coarse steps).
 ZOOM = 33
+#: How many times a closer look may look closer again.
+ZOOM_DEPTH = 2
+#: A change of the residual between neighbouring samples above this, or of a loop angle
+#: above JUMP [rad], is looked at closer (the branch moves fast: a narrow spike may hide
+#: a root).
+FAST, JUMP = 0.1, 0.25
 _RANGE_EPS = 1e-9  # as er_dvlp._kernels._scalar.RANGE_EPS
 
 
@@ -257,6 +263,12 @@ def _roots(A: Array, B: Array, d: Array) -> tuple[Array, Array, Array]:
     return phi + delta, phi - delta, ok
 
 
+def _dangle(a: Array, b: Array) -> Array:
+    """|a - b| of angles, modulo 2 pi [rad]."""
+    d = np.mod(a - b, 2.0 * np.pi)
+    return np.minimum(d, 2.0 * np.pi - d)
+
+
 def _sp1(w: Array, u: Array, v: Array) -> Array:
     """The turn about w that takes u's direction across w to v's."""
     return np.arctan2(_dot(w, np.cross(u, v)), _dot(u, v) - _dot(w, u) * _dot(w, v))
@@ -337,18 +349,18 @@ def _branch(pl: Plan, W: Array, P: Array, RG: Array, u: Array, Qp: Array, t: Arr
     th = np.zeros((*ang.shape[:-1], 6))
     th[..., a], th[..., b], th[..., c] = ang[..., 0], ang[..., 1], ang[..., 2]
     th[..., s] = t[..., None]
-    R = np.broadcast_to(np.eye(3), (*th.shape[:-1], 3, 3))
-    for j in (2, 3, 4, 5):
-        R = R @ _rotm(W[..., None, j, :], th[..., j])
-    RH = RG[..., None, :, :] @ np.swapaxes(R, -1, -2)
+    # R_H = R_G (E3 E4 E5 E6)^T, applied to w2 and to e (normal to w2) only
     w0, w1 = W[..., None, 0, :], W[..., None, 1, :]
-    Rw1 = np.einsum("...ij,...j->...i", RH, w1 + 0 * RH[..., 0])
-    f = _dot(w0, Rw1) - _dot(w0, w1)
-    th[..., 0] = _sp1(w0, w1, Rw1)
-    R1 = _rotm(w0, -th[..., 0]) @ RH
     e = np.cross(w1, _pick(w1))
     e = e / np.linalg.norm(e, axis=-1, keepdims=True)
-    th[..., 1] = _sp1(w1, e, np.einsum("...ij,...j->...i", R1, e + 0 * R1[..., 0]))
+    v = np.stack(np.broadcast_arrays(w1 + 0 * th[..., :1], e + 0 * th[..., :1]), axis=-2)
+    for j in (2, 3, 4, 5):
+        v = _rot(W[..., None, None, j, :], -th[..., None, j], v)
+    v = np.einsum("...ij,...kj->...ki", RG[..., None, :, :], v)
+    Rw1, Re = v[..., 0, :], v[..., 1, :]
+    f = _dot(w0, Rw1) - _dot(w0, w1)
+    th[..., 0] = _sp1(w0, w1, Rw1)
+    th[..., 1] = _sp1(w1, e, _rot(w0, -th[..., 0], Re))
     return th, f, ok
 
 
@@ -408,7 +420,7 @@ def _falsi(pl: Plan, L: tuple[Array, ...], ti: Array, bi: Array, lo: Array, hi: 
     return best
 
 
-def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array
+def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array, depth: int = 0
           ) -> tuple[list[Array], list[Array]]:
     """Roots on the grids ``t (M, S)`` of targets ti (M,): sign changes (refined),
     folds, touches and domain ends with a small residual. Returns loop-angle candidates
@@ -437,6 +449,9 @@ def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array
     touch = ok & ok1 & okp & (af <= af[:, nxt]) & (af < af[:, prv]) & (af <= curv) & \
         (af < TOUCH_TOL)
     small_end = end & (af < TOUCH_TOL)
+    # the residual changes fast between two samples: a narrow spike may hide a root
+    jump = _dangle(th[:, nxt], th).max(axis=-1)
+    fast = ok & ok1 & ((np.abs(f1 - f) > FAST) | (jump > JUMP))
     out_th, out_i = [], []
     m, si, bi = np.nonzero(cross)
     if m.size:
@@ -447,16 +462,17 @@ def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array
                              f1[m, si, bi], th[m, si, bi]))
         out_i.append(ti[m])
     m, si, bi = np.nonzero(fold | touch | small_end)
-    if m.size:
+    if m.size and depth == ZOOM_DEPTH:  # the last look: Newton decides
         out_th.append(th[m, si, bi])
         out_i.append(ti[m])
-    if cyclic and m.size:
-        # look closer where the coarse grid may hide two roots or a root by a fold
+    # look closer where the grid may hide two roots, a root by a fold or in a spike
+    m, si, _ = np.nonzero(fold | touch | small_end | fast)
+    if depth < ZOOM_DEPTH and m.size:
+        sites = np.unique(np.stack([m, si], axis=1), axis=0)
+        m, si = sites[:, 0], sites[:, 1]
         step = t[0, 1] - t[0, 0]
-        zoom = np.linspace(-step, step, ZOOM)
-        zt = t[m, si][:, None] + zoom
-        zi, _zb = ti[m], bi
-        zth, zidx = _scan(pl, L, zi, zt)
+        zt = t[m, si][:, None] + np.linspace(-step, step, ZOOM)
+        zth, zidx = _scan(pl, L, ti[m], zt, depth + 1)
         out_th += zth
         out_i += zidx
     return out_th, out_i
@@ -497,15 +513,23 @@ def _newton(robot: Robot, q: Array, T: Array, size: float, steps: int = NEWTON_S
             ) -> Array:
     """Newton (pseudo-inverse) on the 6-D error from q (M, 6) toward targets T (M, 4, 4);
     a step is at most 0.5 rad per joint (fall-back starts from afar)."""
+    q = q.copy()
+    act = np.arange(q.shape[0])
     for _ in range(steps):
-        e, dp, da = _error(robot, q, T, size)
-        J = robot.jacobian(q)
+        e, dp, da = _error(robot, q[act], T[act], size)
+        live = ~((dp <= 0.1 * OK_POS) & (da <= 0.1 * OK_ROT)) & np.isfinite(dp)
+        act, e = act[live], e[live]
+        if act.size == 0:
+            break
+        J = robot.jacobian(q[act])
         J[:, :3] /= size
-        step = np.einsum("nij,nj->ni", np.linalg.pinv(J, rcond=1e-13), e)
+        Jt = np.swapaxes(J, 1, 2)
+        # damped normal equations: the step of the pseudo-inverse where J is regular
+        A = Jt @ J + 1e-14 * np.eye(6)
+        step = np.linalg.solve(A, np.einsum("nij,nj->ni", Jt, e)[..., None])[..., 0]
         big = np.abs(step).max(axis=1, keepdims=True)
         step = np.where(big > 0.5, step * (0.5 / np.maximum(big, 1e-300)), step)
-        done = (dp <= 0.1 * OK_POS) & (da <= 0.1 * OK_ROT)
-        q = np.where(done[:, None], q, q + step)
+        q[act] += step
     return q
 
 
@@ -568,16 +592,15 @@ def _answers(robot: Robot, pl: Plan, T: Array, qc: Array, idx: Array, q_out: Arr
     use = on | (near & singular)
     qc, idx, dp, singular = qc[use], idx[use], dp[use], singular[use] | ~on[use]
     qv, inside = _range(robot, qc)
-    wrapped = np.angle(np.exp(1j * qc))
     # per target: unique answers (the closest to its target first), sorted by joints
     order = np.lexsort((dp, idx))
-    for i in np.unique(idx):
-        rows = order[idx[order] == i]
-        chosen: list[int] = []
-        for r in rows:
-            if all(np.abs(np.angle(np.exp(1j * (wrapped[r] - wrapped[c])))).max() > SAME_TOL
-                   for c in chosen):
-                chosen.append(int(r))
+    starts = np.searchsorted(idx[order], np.unique(idx))
+    ends = np.append(starts[1:], order.size)
+    for a, b in zip(starts, ends, strict=True):
+        rows = order[a:b]
+        i = int(idx[rows[0]])
+        d = _dangle(qc[rows][:, None], qc[rows][None]).max(axis=-1) <= SAME_TOL
+        chosen = [int(r) for k, r in enumerate(rows) if not d[k, :k].any()]
         chosen = chosen[:CONFIGS]
         chosen.sort(key=lambda r: tuple(qv[r]))
         for slot, r in enumerate(chosen):
