@@ -109,7 +109,7 @@ def _round_trip(robot, n, seed):
         d = _angle_diff(q[i, used][:, None], q[i, used][None]).max(axis=-1)
         assert (d[~np.eye(used.size, dtype=bool)] > 1e-6).all()
     # solutions of a regular target come in an even number (16 of a general 6R at most)
-    assert ((ok.sum(axis=1) % 2 == 0) | ~regular).mean() > 0.99
+    assert ((reached.sum(axis=1) % 2 == 0) | ~regular).mean() > 0.99
     return Q, q, w
 
 
@@ -187,7 +187,7 @@ def test_many_start_newton_finds_no_solution_16_misses(make):
     regular = _regular(robot, Q, 1e-2)
     for i in np.nonzero(regular)[0]:
         theirs = _many_starts(robot, T[i], seed=i)
-        ours = q[i][w[i] == er.WARN_OK]
+        ours = q[i][w[i] != er.WARN_UNREACH]  # OK, and SWE Exceed outside a range
         assert len(theirs) >= 1
         d = _angle_diff(theirs[:, None], ours[None]).max(axis=-1)
         assert (d.min(axis=1) < 1e-6).all(), (i, len(theirs), len(ours))
@@ -255,10 +255,11 @@ def test_unreach_far_and_bad_targets():
 
 
 def test_singular_where_solutions_merge_and_on_target():
-    """The CRX stretched (q3 = 0 puts axes 2, 3, 5 in a plane) and the special pose the
-    kit once found Unreach in all: the original joints among the answers, Singular."""
+    """The CRX at two singular poses (the Jacobian's rank drops: axes 4 and 6 in line),
+    one of them the special pose the kit once found Unreach in all: the original joints
+    among the answers, Singular, on target."""
     robot = _crx()
-    for deg in ([0, 0, -270, 0, 0, -190], [10, 20, 0, 30, 40, 50]):
+    for deg in ([0, 0, -270, 0, 0, -190], [0, 30, 0, 0, 0, 0]):
         Q = np.radians(np.array(deg, float))
         T = robot.forward(Q)
         q, w = g6.solve(robot, T[None])

@@ -100,6 +100,9 @@ ZOOM_DEPTH = 2
 #: above JUMP [rad], is looked at closer (the branch moves fast: a narrow spike may hide
 #: a root).
 FAST, JUMP = 0.1, 0.25
+#: A branch whose margin (see _roots) peaks below zero by less than this between two
+#: samples is looked at closer (it may exist on a short stretch between them).
+ISLAND = 0.02
 _RANGE_EPS = 1e-9  # as er_dvlp._kernels._scalar.RANGE_EPS
 
 
@@ -253,14 +256,15 @@ def _trig(a: Array, w: Array, z: Array) -> tuple[Array, Array, Array]:
 
 
 def _roots(A: Array, B: Array, d: Array) -> tuple[Array, Array, Array]:
-    """The two t of ``A cos t + B sin t = d`` and where they exist."""
+    """The two t of ``A cos t + B sin t = d`` and the margin ``1 - |d| / |(A, B)|``
+    (>= 0 where they exist; the roots of the clipped equation where not)."""
     r = np.hypot(A, B)
     with np.errstate(invalid="ignore", divide="ignore"):
         x = d / r
-    ok = np.abs(x) <= 1.0
+    margin = np.where(np.isfinite(x), 1.0 - np.abs(x), -np.inf)
     phi = np.arctan2(B, A)
-    delta = np.arccos(np.clip(x, -1.0, 1.0))
-    return phi + delta, phi - delta, ok
+    delta = np.arccos(np.clip(np.nan_to_num(x), -1.0, 1.0))
+    return phi + delta, phi - delta, margin
 
 
 def _dangle(a: Array, b: Array) -> Array:
@@ -277,7 +281,8 @@ def _sp1(w: Array, u: Array, v: Array) -> Array:
 def _inner(pl: Plan, W: Array, P: Array, Q: Array, x: Array, y: Array
            ) -> tuple[Array, Array]:
     """``Ea(ta) Eb(tb) Ec(tc) x = y`` for the plan's axes (a, b, c): angles (..., 4, 3)
-    as (ta, tb, tc) and validity (..., 4); branch = 2 * (root of tc) + (second root)."""
+    as (ta, tb, tc) and the margin (..., 4) (>= 0 where the branch exists); branch =
+    2 * (root of tc) + (second root)."""
     a, b, c = pl.inner
     wa, wb, wc = W[..., a, :], W[..., b, :], W[..., c, :]
     pa, pb, pc = P[..., a, :], P[..., b, :], P[..., c, :]
@@ -289,10 +294,10 @@ def _inner(pl: Plan, W: Array, P: Array, Q: Array, x: Array, y: Array
         n = Q
         A, B, C = _trig(n, wc, z)
         rhs = _dot(n, y - pa) - _dot(n, pc - pa) - C
-    tc1, tc2, okc = _roots(A, B, rhs)
+    tc1, tc2, mc = _roots(A, B, rhs)
     shape = x.shape[:-1]
     out = np.zeros((*shape, 4, 3))
-    ok = np.zeros((*shape, 4), bool)
+    ok = np.zeros((*shape, 4))  # the margin: >= 0 where the branch exists
     for i, tc in enumerate((tc1, tc2)):
         xc = _turn(wc, pc, tc, x)
         if pl.kind == "meet":
@@ -310,7 +315,9 @@ def _inner(pl: Plan, W: Array, P: Array, Q: Array, x: Array, y: Array
                 tb = _sp1(wb, u, cc)
                 ta = _sp1(wa, cc, v)
                 out[..., 2 * i + j, :] = np.stack([ta, tb, tc], axis=-1)
-                ok[..., 2 * i + j] = okc & (rem >= 0.0)
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    m2 = rem / np.maximum(_dot(u, u), 1e-300)
+                ok[..., 2 * i + j] = np.minimum(mc, m2)
         else:
             n = Q
             d = pb - pa
@@ -321,19 +328,20 @@ def _inner(pl: Plan, W: Array, P: Array, Q: Array, x: Array, y: Array
             yp = yp - _dot(yp, n)[..., None] * n
             A2, B2, C2 = _trig(d, wb, zp)
             rhs2 = 0.5 * (_dot(yp, yp) - _dot(d, d) - _dot(zp, zp)) - C2
-            tb1, tb2, okb = _roots(A2, B2, rhs2)
+            tb1, tb2, mb = _roots(A2, B2, rhs2)
             for j, tb in enumerate((tb1, tb2)):
                 yb = _turn(wb, pb, tb, xc)
                 ta = _sp1(wa, yb - pa, y - pa)
                 out[..., 2 * i + j, :] = np.stack([ta, tb, tc], axis=-1)
-                ok[..., 2 * i + j] = okc & okb
+                ok[..., 2 * i + j] = np.minimum(mc, mb)
     return out, ok
 
 
 def _branch(pl: Plan, W: Array, P: Array, RG: Array, u: Array, Qp: Array, t: Array
             ) -> tuple[Array, Array, Array]:
     """For search angles t (..., ): the loop's six angles (..., 4, 6) on the four
-    branches, the residual (..., 4) and validity (..., 4). W, P, RG, u broadcast."""
+    branches, the residual (..., 4) and the margin (..., 4) (>= 0: the branch exists
+    there). W, P, RG, u, Qp broadcast."""
     O = pl.O
     s = pl.search
     if s == 5:
@@ -406,8 +414,8 @@ def _falsi(pl: Plan, L: tuple[Array, ...], ti: Array, bi: Array, lo: Array, hi: 
         with np.errstate(invalid="ignore", divide="ignore"):
             tm = lo - flo * (hi - lo) / (fhi - flo)
         tm = np.where(np.isfinite(tm) & (tm >= lo) & (tm <= hi), tm, 0.5 * (lo + hi))
-        thm, fm, okm = _branch(pl, W, P, RG, u, Q, tm)
-        fm, okm, thm = fm[sel, bi], okm[sel, bi], thm[sel, bi]
+        thm, fm, mgm = _branch(pl, W, P, RG, u, Q, tm)
+        fm, okm, thm = fm[sel, bi], mgm[sel, bi] >= 0.0, thm[sel, bi]
         best = np.where(okm[:, None], thm, best)
         left = np.sign(fm) == np.sign(flo)
         keep_lo = okm & left   # the root lies in (tm, hi)
@@ -426,7 +434,8 @@ def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array, depth: int = 0
     folds, touches and domain ends with a small residual. Returns loop-angle candidates
     and their target indices."""
     W, P, RG, u, Q = (x[ti][:, None] for x in L)
-    th, f, ok = _branch(pl, W, P, RG, u, Q, t)  # (M, S, 4, 6), (M, S, 4)
+    th, f, mg = _branch(pl, W, P, RG, u, Q, t)  # (M, S, 4, 6), (M, S, 4)
+    ok = mg >= 0.0
     S = t.shape[1]
     cyclic = S == SAMPLES
     nxt = np.roll(np.arange(S), -1)
@@ -450,6 +459,9 @@ def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array, depth: int = 0
         (af < TOUCH_TOL)
     small_end = end & (af < TOUCH_TOL)
     # the residual changes fast between two samples: a narrow spike may hide a root
+    # a branch that exists on no sample but nearly so: a small island may lie between
+    mgn, mgp = mg[:, nxt], mg[:, prv]
+    island = ~ok & (mg >= mgn) & (mg > mgp) & (mg > -ISLAND)
     jump = _dangle(th[:, nxt], th).max(axis=-1)
     fast = ok & ok1 & ((np.abs(f1 - f) > FAST) | (jump > JUMP))
     out_th, out_i = [], []
@@ -466,7 +478,7 @@ def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array, depth: int = 0
         out_th.append(th[m, si, bi])
         out_i.append(ti[m])
     # look closer where the grid may hide two roots, a root by a fold or in a spike
-    m, si, _ = np.nonzero(fold | touch | small_end | fast)
+    m, si, _ = np.nonzero(fold | touch | small_end | fast | island)
     if depth < ZOOM_DEPTH and m.size:
         sites = np.unique(np.stack([m, si], axis=1), axis=0)
         m, si = sites[:, 0], sites[:, 1]
@@ -591,6 +603,8 @@ def _answers(robot: Robot, pl: Plan, T: Array, qc: Array, idx: Array, q_out: Arr
     singular = smin < SINGULAR_TOL
     use = on | (near & singular)
     qc, idx, dp, singular = qc[use], idx[use], dp[use], singular[use] | ~on[use]
+    if idx.size == 0:
+        return q_out, w_out
     qv, inside = _range(robot, qc)
     # per target: unique answers (the closest to its target first), sorted by joints
     order = np.lexsort((dp, idx))
