@@ -478,7 +478,7 @@ def _scan(pl: Plan, L: tuple[Array, ...], ti: Array, t: Array, depth: int = 0
         out_th.append(th[m, si, bi])
         out_i.append(ti[m])
     # look closer where the grid may hide two roots, a root by a fold or in a spike
-    m, si, _ = np.nonzero(fold | touch | small_end | fast | island)
+    m, si, _ = np.nonzero(end | touch | fast | island)
     if depth < ZOOM_DEPTH and m.size:
         sites = np.unique(np.stack([m, si], axis=1), axis=0)
         m, si = sites[:, 0], sites[:, 1]
