@@ -94,6 +94,8 @@ FALLBACK_STARTS = 64
 FALSI_STEPS = 12
 #: Samples of a closer look around a fold or a touch (over two coarse steps).
 ZOOM = 33
+#: Candidates kept per target (a continuum of solutions gives them without end).
+MAX_CANDIDATES = 256
 #: How many times a closer look may look closer again.
 ZOOM_DEPTH = 2
 #: A change of the residual between neighbouring samples above this, or of a loop angle
@@ -500,6 +502,13 @@ def _candidates(pl: Plan, T: Array) -> tuple[Array, Array]:
         return np.zeros((0, 6)), np.zeros(0, np.int64)
     lth = np.concatenate(out_th)
     idx = np.concatenate(out_i)
+    # a target with a continuum of solutions (a special pose) gives candidates without
+    # end: keep the first MAX_CANDIDATES of each
+    order = np.argsort(idx, kind="stable")
+    lth, idx = lth[order], idx[order]
+    first = np.searchsorted(idx, idx)
+    keep = np.arange(idx.size) - first < MAX_CANDIDATES
+    lth, idx = lth[keep], idx[keep]
     q = np.zeros_like(lth)
     q[:, list(pl.order)] = lth
     return q, idx
@@ -613,9 +622,12 @@ def _answers(robot: Robot, pl: Plan, T: Array, qc: Array, idx: Array, q_out: Arr
     for a, b in zip(starts, ends, strict=True):
         rows = order[a:b]
         i = int(idx[rows[0]])
-        d = _dangle(qc[rows][:, None], qc[rows][None]).max(axis=-1) <= SAME_TOL
-        chosen = [int(r) for k, r in enumerate(rows) if not d[k, :k].any()]
-        chosen = chosen[:CONFIGS]
+        chosen: list[int] = []
+        for r in rows:  # greedy, at most CONFIGS kept (a continuum of solutions: 16)
+            if not chosen or _dangle(qc[chosen], qc[r]).max(axis=-1).min() > SAME_TOL:
+                chosen.append(int(r))
+                if len(chosen) == CONFIGS:
+                    break
         chosen.sort(key=lambda r: tuple(qv[r]))
         for slot, r in enumerate(chosen):
             q_out[i, slot] = qv[r]
