@@ -42,8 +42,43 @@ def main() -> None:
     kuka_triangle(IMG / "tutorial_kuka_triangle.png")
     scara_triangle(IMG / "tutorial_scara_triangle.png")
     kuka_wrist(IMG / "tutorial_kuka_wrist.png")
+    general6r_search(IMG / "general6r_search.png")
     for p in sorted(IMG.glob("*.png")):
         print(p.relative_to(ROOT))
+
+
+def general6r_search(path: Path) -> None:
+    """docs/solvers.md, solver 16: the search residual of one FANUC CRX-10iA/L target
+    along its four branches, and the roots that are its solutions."""
+    import matplotlib.pyplot as plt
+
+    from er_dvlp.solvers import general6r as g6
+
+    robot = er.load_robot(ROOT / "tests" / "data" / "fanuc_crx10ial.urdf")
+    pl = g6.plan(robot)
+    q = np.radians([30.0, 20.0, -40.0, 60.0, 45.0, 10.0])
+    T = robot.forward(q)[None]
+    L = g6._loop(pl, T)
+    t = np.linspace(-np.pi, np.pi, 2001)
+    th, f, margin = g6._branch(pl, *(x[:, None] for x in L), t[None])
+    sols, w = g6.solve(robot, T)
+    found = sols[0][w[0] != er.WARN_UNREACH]
+    roots = np.mod(found[:, pl.order[pl.search]] + np.pi, 2 * np.pi) - np.pi
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    for b in range(4):
+        y = np.where(margin[0, :, b] >= 0, f[0, :, b], np.nan)
+        ax.plot(np.degrees(t), y, lw=1.4, label=f"branch {b}")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.plot(np.degrees(roots), np.zeros_like(roots), "ko", ms=5,
+            label=f"{len(roots)} solutions")
+    ax.set_xlabel(f"search angle: q{pl.order[pl.search] + 1} [deg]")
+    ax.set_ylabel("residual  w1 . R_H w2 - w1 . w2")
+    ax.set_title("Solver 16 on the CRX-10iA/L: one target, the residual of the 1-D search",
+                 fontsize=10)
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _arc(ax, centre, r, a0, a1, label, color, *, off=1.25):
