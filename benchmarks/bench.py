@@ -1,6 +1,6 @@
 """Benchmarks of er_dvlp (not tests): `python benchmarks/bench.py [section ...]`.
 
-Sections: fk, host, opw, ur, scara, helpers, plugins, start, numerical, check, peers
+Sections: fk, host, opw, ur, general6r, scara, helpers, plugins, start, numerical, check, peers
 (default: all). Prints one markdown table per section, with the figures that
 docs/performance.md records, and the machine's load (``uptime``) under each title: time
 on a quiet machine. Each figure is the median of several repeats. ``--cpu`` times with
@@ -258,6 +258,77 @@ def bench_ur() -> None:
         f"{m / t_peer / 1e6:.3f} M", "", f"er_dvlp 18 {t_peer / t_ours:.0f}x its speed")
 
 
+def bench_general6r() -> None:
+    """Solver 16 (numpy, not a kernel): per-target time on the CRX and the GoFa, how it
+    grows with the number of solutions, beside 14 and, on the UR5, beside 18 and ik-geo's
+    closed form (ik-geo's search solvers find no exact solution on these arms)."""
+    from er_dvlp.solvers import general6r as g6
+
+    header("16 - General 6R, all solutions (numpy batch; a 1-D search per target)")
+    data = ROOT / "tests" / "data"
+    for name in ("fanuc_crx10ial.urdf", "abb_crb15000_5_95.urdf"):
+        h = er.Host(data / name, entry_points=False)
+        r = h.robot
+        n = 1000
+        T = r.forward(samples(r, n, seed=1))
+        t = timed(lambda r=r, T=T: g6.solve(r, T), repeat=3)
+        q, w = g6.solve(r, T)
+        count = (w != er.WARN_UNREACH).sum(axis=1)
+        row(f"{r.name}: batch of 1000, ms a target", f"{t / n * 1e3:.2f}",
+            "", f"{count.mean():.1f} solutions a target on average")
+        for k in sorted(set(count.tolist())):
+            sel = T[count == k]
+            if len(sel) < 20:
+                continue
+            tk = timed(lambda r=r, sel=sel: g6.solve(r, sel), repeat=3)
+            row(f"{r.name}: targets with {k} solutions ({len(sel)}), ms a target",
+                f"{tk / len(sel) * 1e3:.2f}")
+        t1 = timed(lambda h=h, T=T: h.inverse(T[0], number=16), repeat=5, number=5)
+        row(f"{r.name}: single host.inverse (all solutions)", f"{t1 * 1e3:.1f} ms")
+        t14 = timed(lambda h=h, T=T: h.inverse(T[0], number=14), repeat=5, number=5)
+        row(f"{r.name}: single host.inverse, 14 (one solution)", f"{t14 * 1e3:.2f} ms")
+    r = er.load_robot("ur5_dh")
+    T = r.forward(samples(r, 1000, seed=2))
+    t16 = timed(lambda: g6.solve(r, T), repeat=3)
+    t18 = timed(lambda: ur.solve(r, T), repeat=5)
+    row("UR5: 16, batch of 1000, ms a target", f"{t16 / 1000 * 1e3:.2f}", "",
+        f"18's closed form {t16 / t18:.0f}x faster")
+    try:
+        import ik_geo
+    except ImportError:
+        row("ik-geo", "not installed")
+        return
+    g = ur.geometry(r)
+    tip0 = r.forward(r.q_from_theta(-r._bias))  # type: ignore[attr-defined]
+    O = g.o
+    Pk = np.stack([O[0], O[1] - O[0], O[2] - O[1], O[3] - O[2], O[4] - O[3], np.zeros(3),
+                   tip0[:3, 3] - O[4]]) / 1000.0
+    bot = ik_geo.Robot.three_parallel_two_intersecting(g.h.tolist(), Pk.tolist())
+    Rs = [(T[i, :3, :3] @ tip0[:3, :3].T).T for i in range(1000)]
+    ps = [T[i, :3, 3] / 1000.0 for i in range(1000)]
+    tp = timed(lambda: [bot.get_ik(R, p) for R, p in zip(Rs, ps, strict=True)], repeat=3)
+    row("UR5: ik-geo three_parallel_two_intersecting, ms a target", f"{tp:.4f}", "",
+        f"16 {t16 / tp:.0f}x slower")
+    crx = er.load_robot(data / "fanuc_crx10ial.urdf")
+    pl = g6.plan(crx)
+    P = np.vstack([pl.p[0], np.diff(pl.p, axis=0), pl.M[:3, 3] - pl.p[5]]) / 1000.0
+    T = crx.forward(samples(crx, 100, seed=3))
+    for kind in ("gen_six_dof", "two_intersecting"):
+        bot = getattr(ik_geo.Robot, kind)(pl.w.tolist(), P.tolist())
+        exact = 0
+
+        def run(bot=bot) -> None:
+            nonlocal exact
+            exact = 0
+            for i in range(100):
+                R = (T[i, :3, :3] @ pl.M[:3, :3].T).T
+                exact += sum(not ls for _, ls in bot.get_ik(R, T[i, :3, 3] / 1000.0))
+
+        tk = timed(run, repeat=1)
+        row(f"CRX: ik-geo {kind}, ms a target", f"{tk / 100 * 1e3:.2f}", "",
+            f"{exact} exact solutions in 100 targets")
+
+
 _PEAK = """
 import resource, sys, numpy as np, er_dvlp as er
 from er_dvlp.solvers import {mod} as m
@@ -445,6 +516,7 @@ def bench_peers() -> None:
 
 
 SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "ur": bench_ur,
+            "general6r": bench_general6r,
             "scara": bench_scara,
             "helpers": bench_helpers, "plugins": bench_plugins, "start": bench_start,
             "numerical": bench_numerical, "check": bench_check, "peers": bench_peers}

@@ -323,21 +323,22 @@ def _mutant_module(src, monkeypatch):
     return mod
 
 
-MUTANTS = [("_inner", "swap +/-", 0), ("_sp1", "swap +/-", 0), ("_trig", "swap +/-", 0),
-           ("_branch", "drop unary minus", 0), ("_range", "swap +/-", 1),
-           ("_answers", "swap < / <=", 0)]
+#: (function, site index of the harness's operators in it): mutants the brute-force oracle
+#: proves wrong. Many others are not: Newton on the full error mends a candidate a bug
+#: bent, so a bug must lose a solution (or raise) to count.
+MUTANTS = [("_inner", 0), ("_inner", 15), ("_inner", 38), ("_inner", 50), ("_roots", 5),
+           ("_roots", 8)]
 
 
-@pytest.mark.parametrize("fn,op,nth", MUTANTS, ids=[f"{m[0]}:{m[1]}" for m in MUTANTS])
-def test_mutants_are_caught(fn, op, nth, monkeypatch):
+@pytest.mark.parametrize("fn,index", MUTANTS, ids=[f"{m[0]}:{m[1]}" for m in MUTANTS])
+def test_mutants_are_caught(fn, index, monkeypatch):
     """Planted bugs in 16 (the harness's operators on its own source): the brute-force
     oracle proves each wrong, and the kit fails it."""
     from er_dvlp.testing import check_kinematics
     from er_dvlp.testing._mutation import mutants, mutate, oracle
 
     src = open(g6.__file__, encoding="utf-8").read()
-    sites = [s for s in mutants(src, [fn]) if s.operator == op]
-    site = sites[nth]
+    site = next(s for s in mutants(src, [fn]) if s.index == index)
     _mutant_module(mutate(src, [fn], site), monkeypatch)
     robot = DATA / "abb_crb15000_5_95.urdf"
     h = er.Host(robot, entry_points=False)
