@@ -272,7 +272,7 @@ def bench_general6r() -> None:
         n = 1000
         T = r.forward(samples(r, n, seed=1))
         t = timed(lambda r=r, T=T: g6.solve(r, T), repeat=3)
-        q, w = g6.solve(r, T)
+        _q, w = g6.solve(r, T)
         count = (w != er.WARN_UNREACH).sum(axis=1)
         row(f"{r.name}: batch of 1000, ms a target", f"{t / n * 1e3:.2f}",
             "", f"{count.mean():.1f} solutions a target on average")

@@ -60,7 +60,7 @@ def general6r_search(path: Path) -> None:
     T = robot.forward(q)[None]
     L = g6._loop(pl, T)
     t = np.linspace(-np.pi, np.pi, 2001)
-    th, f, margin = g6._branch(pl, *(x[:, None] for x in L), t[None])
+    _th, f, margin = g6._branch(pl, *(x[:, None] for x in L), t[None])
     sols, w = g6.solve(robot, T)
     found = sols[0][w[0] != er.WARN_UNREACH]
     roots = np.mod(found[:, pl.order[pl.search]] + np.pi, 2 * np.pi) - np.pi

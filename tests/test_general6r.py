@@ -360,5 +360,5 @@ def test_robot_file_takes_16_configurations(tmp_path):
     assert r.inverse.number == 16 and r.inverse.configs == 16
     bad = text.replace("number = 16", "number = 17")
     p.write_text(bad, encoding="utf-8")
-    with pytest.raises(er.errors.ErDvlpError, match="0..16 for solver 16"):
+    with pytest.raises(er.errors.ErDvlpError, match=r"0\.\.16 for solver 16"):
         er.load_robot(p)
