@@ -133,7 +133,7 @@ def er_register_kinematics(register: Register) -> None:
         ``slot``
             The Inverse Kinematic No. the solver answers to. 2..13 are the twelve user
             kinematics ("DLL #1" .. "DLL #12"), solved with the host's forward kinematics.
-            A slot from 16 to 99 that no built-in holds (14, 15, 17, 18, 19 are built in)
+            A slot from 20 to 99 that no built-in holds (14, 15, 16, 17, 18, 19 are built in)
             may also bring ``forward``. A plugin given explicitly (``plugins=``,
             ``--plugins``, ``ER_DVLP_PLUGINS``, a robot file) takes the slot from an
             installed (entry-point) plugin, with one note naming both; any other two

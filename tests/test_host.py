@@ -186,7 +186,7 @@ def test_bad_registrations(tmp_path, slot, configs, extra, says):
 
 def test_unknown_slot_says_what_is_registered(tmp_path):
     h = host(echo(tmp_path))
-    says = r"no kinematics on slot 9 \(registered: 5, 14, 15, 17, 18, 19\)"
+    says = r"no kinematics on slot 9 \(registered: 5, 14, 15, 16, 17, 18, 19\)"
     with pytest.raises(er.KinematicsError, match=says):
         h.inverse(np.eye(4), number=9)
 
