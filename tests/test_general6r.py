@@ -326,8 +326,8 @@ def _mutant_module(src, monkeypatch):
 #: (function, site index of the harness's operators in it): mutants the brute-force oracle
 #: proves wrong. Many others are not: Newton on the full error mends a candidate a bug
 #: bent, so a bug must lose a solution (or raise) to count.
-MUTANTS = [("_inner", 0), ("_inner", 15), ("_inner", 38), ("_inner", 50), ("_roots", 5),
-           ("_roots", 8)]
+MUTANTS = [("_inner", 0), ("_inner", 15), ("_inner", 38), ("_inner", 50), ("_roots", 3),
+           ("_roots", 6)]
 
 
 @pytest.mark.parametrize("fn,index", MUTANTS, ids=[f"{m[0]}:{m[1]}" for m in MUTANTS])
