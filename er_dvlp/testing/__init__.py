@@ -103,7 +103,8 @@ def run_property(host: Host, number: int, prop: Property, examples: int = 100,
     result = PropertyResult(prop.name, prop.description, True)
     kind = profile_of(host, number).kind
     if kind not in prop.kinds:
-        result.skipped = f"not for a {kind} solver: {prop.why_not}"
+        article = "an" if kind[0] in "aeiou" else "a"
+        result.skipped = f"not for {article} {kind} solver: {prop.why_not}"
         return result
     if swept is not None:
         result.sweep = swept.applied.get(prop.name, 0)
