@@ -362,3 +362,18 @@ def test_robot_file_takes_16_configurations(tmp_path):
     p.write_text(bad, encoding="utf-8")
     with pytest.raises(er.errors.ErDvlpError, match=r"0\.\.16 for solver 16"):
         er.load_robot(p)
+
+
+def test_the_all_solutions_profile():
+    """16 declares the kit profile 'all-solutions': the label properties do not apply to
+    it, the others do (every configuration from the target alone)."""
+    from er_dvlp.hookspecs import ALL_SOLUTIONS, SolverProfile
+    from er_dvlp.testing.properties import PROPERTIES
+
+    assert g6.PROFILE == SolverProfile(ALL_SOLUTIONS)
+    with pytest.raises(ValueError, match="'all-solutions'"):
+        SolverProfile("every")
+    skipped = {n for n, p in PROPERTIES.items() if ALL_SOLUTIONS not in p.kinds}
+    assert skipped == {"stable-labels", "near-path", "converges-nearby", "tracks-path"}
+    h = er.Host(DATA / "fanuc_crx10ial.urdf", entry_points=False)
+    assert h.entry(16).profile.kind == ALL_SOLUTIONS
