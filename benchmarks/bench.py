@@ -1,7 +1,7 @@
 """Benchmarks of er_dvlp (not tests): `python benchmarks/bench.py [section ...]`.
 
 Sections: fk, host, opw, ur, scara, helpers, plugins, start, numerical, check, peers,
-threads (default: all). ``threads [--busy N]`` times every threaded batch path (17, 18,
+threads, simd (default: all). ``threads [--busy N]`` times every threaded batch path (17, 18,
 19, 15, FK, 14, a local reach map) with 1 thread and with all, on the machine as it is
 and again with N competing busy processes the benchmark starts (default 1). Prints one
 markdown table per section, with the figures that docs/performance.md records, and the
@@ -545,6 +545,58 @@ def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
     ]
 
 
+def _vector_calls(lib_path: str) -> int:
+    """How many libmvec (``_ZGV...``) calls the compiled library makes."""
+    out = subprocess.run(["objdump", "-d", lib_path], capture_output=True, text=True)
+    return sum(1 for line in out.stdout.splitlines() if "call" in line and "_ZGV" in line)
+
+
+def bench_simd(n: int = 1_000_000, repeats: int = 3) -> None:
+    """17 against the SIMD limit: plain C, C written to vectorise (benchmarks/opw_ref.c),
+    the bare kernel and host.inverse, one thread each, n KR 125/2 poses, ns a pose, in one
+    run; the load before each figure. Skipped (with a note) without gcc."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import opw_ref
+
+    header(f"17 against the SIMD limit: {n // 1000}k KR 125/2 poses, 8 configurations, "
+           "1 thread, ns a pose")
+    if opw_ref.gcc() is None:
+        print("\nskipped: no gcc on PATH (the C reference cannot be built)")
+        return
+    h = er.Host(ROBOTS / "kr125_universal.toml", entry_points=False)
+    r = h.robot
+    T = r.forward(samples(r, n))
+    K, P = opw.kernel_of(r)
+    q, w = np.empty((n, 8, 6)), np.empty((n, 8), dtype=np.int64)
+    K.solve(T, P, q, w)
+    folder = Path(tempfile.mkdtemp(prefix="opw_ref_"))
+    runs: list[tuple[str, Callable[[], object]]] = []
+    for kind in ("plain", "simd"):
+        f = opw_ref.solver(opw_ref.build(kind, folder), kind)
+        qc, wc = np.empty_like(q), np.empty_like(w)
+        f(T, P, qc, wc)
+        ok = w != 1
+        d = np.abs(np.angle(np.exp(1j * (qc - q))))[ok]
+        print(f"\n{kind} C ({' '.join(opw_ref.FLAGS[kind])}): warnings equal on "
+              f"{(wc == w).mean() * 100:.3f} % of configurations, largest difference on "
+              f"reached ones {d.max():.1e} rad, libmvec calls in the library: "
+              f"{_vector_calls(str(folder / f'opw_{kind}.so'))}")
+        runs.append((f"C, {kind}", lambda f=f, qc=qc, wc=wc: f(T, P, qc, wc)))
+    runs.append(("OPW kernel, bare K.solve", lambda: K.solve(T, P, q, w)))
+    runs.append(("host.inverse through 17", lambda: h.inverse(T, number=17)))
+    print()
+    before = _threads(1)
+    try:
+        for rep in range(repeats):
+            for name, f in runs:
+                load = os.getloadavg()[0]
+                t = timed(f, repeat=3)
+                row(f"{name} (run {rep + 1})", f"{t / n * 1e9:.0f} ns", "",
+                    f"load {load:.2f}")
+    finally:
+        _threads(before)
+
+
 def bench_threads(busy: int = 1) -> None:
     """Each threaded batch with 1 thread and with all threads (numba's count, capped by
     the affinity), on the machine as it is and with ``busy`` competing spinning
@@ -573,7 +625,7 @@ SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "ur": bench_ur
             "scara": bench_scara,
             "helpers": bench_helpers, "plugins": bench_plugins, "start": bench_start,
             "numerical": bench_numerical, "check": bench_check, "peers": bench_peers,
-            "threads": bench_threads}
+            "threads": bench_threads, "simd": bench_simd}
 
 if __name__ == "__main__":
     args = sys.argv[1:]

@@ -9,7 +9,7 @@
  *   opw_simd(n, T, P, q, w)   the same math over blocks of OPW_B targets as
  *                              structure-of-arrays, branch-free selects, so that gcc
  *                              vectorises over targets (built with -O3 -march=native
- *                              -ffast-math -fopenmp-simd: libmvec atan2/acos/atan);
+ *                              -ffast-math);
  *                              specialised to the KR 125/2's layout (axis 1 about z,
  *                              axes 2 and 3 about y, ZYZ wrist, finite ranges, joint 5
  *                              plain): returns -1 for any other P, else 0.
@@ -255,28 +255,61 @@ void opw_plain(int64_t n, const double *T, const double *P, double *q, int64_t *
 
 #define OPW_B 64  /* targets per block */
 
-INL double sel(long c, double a, double b) { return c ? a : b; }
+/* atan2 written for lanes: the kernels' own polynomial (er_dvlp/_kernels/_scalar.py,
+ * atan(u) = u + u s g(s), s = u^2, |u| <= tan(pi/8)) behind branch-free octant selects;
+ * gcc 12 did not turn libm's atan2 into libmvec calls in this loop (docs/performance.md) */
+INL double atan_small(double u) {
+    const double g0 = -0.3333333333333333, g1 = 0.19999999999994977,
+                 g2 = -0.14285714284521767, g3 = 0.11111111002659595,
+                 g4 = -0.0909090404796585, g5 = 0.07692170664936131,
+                 g6 = -0.06664333687613365, g7 = 0.0585660155701294,
+                 g8 = -0.05077362985221576, g9 = 0.038998845951337874,
+                 g10 = -0.018893174843096012;
+    double s = u * u, s2 = s * s, s4 = s2 * s2;
+    double q0 = (g0 + g1 * s) + (g2 + g3 * s) * s2;
+    double q1 = (g4 + g5 * s) + (g6 + g7 * s) * s2;
+    double q2 = (g8 + g9 * s) + g10 * s2;
+    return u + u * (s * (q0 + (q1 + q2 * s4) * s4));
+}
+
+INL double atan2_v(double y, double x) {
+    double ax = fabs(x), ay = fabs(y);
+    double swap = ay > ax ? 1.0 : 0.0;
+    double num = swap != 0.0 ? ax : ay, den = swap != 0.0 ? ay : ax;
+    double mid = num > 0.41421356237309503 * den ? 1.0 : 0.0;      /* beyond tan(pi/8): about pi/4 */
+    double nn = mid != 0.0 ? num - den : num, dd = mid != 0.0 ? num + den : den;
+    dd = dd > 0.0 ? dd : 1.0;                          /* atan2(0, 0) = 0 */
+    double r = atan_small(nn / dd) + (mid != 0.0 ? 0.7853981633974483 : 0.0);
+    r = swap != 0.0 ? 1.5707963267948966 - r : r;
+    r = x < 0.0 ? PI - r : r;
+    return copysign(r, y);
+}
+
+/* flags are doubles 0.0 / 1.0 (and: *, or: fmax), so that every select is one of
+ * doubles: gcc 12 did not vectorise the loop with long flags (mixed mask types) */
+#define F(c) ((c) ? 1.0 : 0.0)
+
+INL double sel(double c, double a, double b) { return c != 0.0 ? a : b; }
 
 /* sel for the results of calls: arithmetic, so that gcc does not move the call into a
  * branch (libmvec's vector atan2/atan/acos are "notinbranch"); exact for finite a, b */
-INL double blend(long c, double a, double b) {
-    double m = c ? 1.0 : 0.0;
+INL double blend(double m, double a, double b) {
     return m * a + (1.0 - m) * b;
 }
 
 /* branch-free range1 of a wrapped value: value, *ok */
-INL double rw_v(double v, double lo, double hi, long wide, long *ok) {
-    long in = (v >= lo - RANGE_EPS) & (v <= hi + RANGE_EPS);
+INL double rw_v(double v, double lo, double hi, double wide, double *ok) {
+    double in = F(v >= lo - RANGE_EPS) * F(v <= hi + RANGE_EPS);
     double d = v - lo;
     double alt = lo + (d - TWO_PI * floor(d * (1.0 / TWO_PI)));
     alt = sel(alt - TWO_PI >= lo - RANGE_EPS, alt - TWO_PI, alt);
-    long altin = wide & (alt <= hi + RANGE_EPS);
-    *ok = in | altin;
+    double altin = wide * F(alt <= hi + RANGE_EPS);
+    *ok = fmax(in, altin);
     return sel(in, v, sel(altin, alt, v));
 }
 
-INL int64_t rank_v(long unreach, long inside, long singular) {
-    return sel(unreach, 1, sel(!inside, 3, sel(singular, 2, 0)));
+INL double rank_v(double unreach, double inside, double singular) {
+    return sel(unreach, 1.0, sel(inside, sel(singular, 2.0, 0.0), 3.0));
 }
 
 /* Rot(z or y, angle)^T M, M and the result as 9 values */
@@ -304,13 +337,13 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
         return -1;
     for (int j = 0; j < 6; j++)
         if (!(fabs(P[P_LO + j]) < 1e300 && fabs(P[P_HI + j]) < 1e300)) return -1;
-    long wide[6];
+    double wide[6];
     for (int j = 0; j < 6; j++)
-        wide[j] = !(P[P_LO + j] - RANGE_EPS > -PI && P[P_HI + j] + RANGE_EPS < PI);
+        wide[j] = F(!(P[P_LO + j] - RANGE_EPS > -PI && P[P_HI + j] + RANGE_EPS < PI));
     const double b = P[P_B], reach = P[P_REACH], s2 = P[P_S2], s3 = P[P_S3], s6 = P[P_S6];
     const double l2 = P[P_L2], l3 = P[P_L3];
     static double Ts[12][OPW_B], Qs[48][OPW_B];
-    static int64_t Ws[8][OPW_B];
+    static double Ws[8][OPW_B];
 
     for (int64_t i0 = 0; i0 < n; i0 += OPW_B) {
         int64_t m = n - i0 < OPW_B ? n - i0 : OPW_B;
@@ -319,7 +352,6 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
             #pragma GCC unroll 16
             for (int k = 0; k < 12; k++) Ts[k][j] = t[k];
         }
-#pragma omp simd
         for (long j = 0; j < OPW_B; j++) {
             double t[12];
             #pragma GCC unroll 16
@@ -338,17 +370,17 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
             mul3(P + P_R0T, RK, X);
 
             double rr = sqrt(cx0 * cx0 + cy0 * cy0);
-            long pos = rr > 0.0;
+            double pos = F(rr > 0.0);
             double rs = sel(pos, rr, 1.0);
-            double psi = blend(pos, atan2(cy0, cx0), 0.0);
+            double psi = blend(pos, atan2_v(cy0, cx0), 0.0);
             double ck = sel(pos, fmin(fmax(b / rs, -1.0), 1.0),
                             sel(b > 0.0, 1.0, sel(b < 0.0, -1.0, 0.0)));
             double cpsi = sel(pos, cx0 / rs, 1.0), spsi = sel(pos, cy0 / rs, 0.0);
-            double kappa = acos(ck);
-            long shoulder_unreach = rr < fabs(b) - reach;
+            double kappa = atan2_v(sqrt(fmax((1.0 - ck) * (1.0 + ck), 0.0)), ck);
+            double shoulder_unreach = F(rr < fabs(b) - reach);
             double off_plane = sqrt(fmax(rr * rr - b * b, 0.0));
-            long shoulder_singular = off_plane < P[P_SING];
-            double sk = sel((rr > fabs(b)) & (off_plane > 0.0), off_plane / rs,
+            double shoulder_singular = F(off_plane < P[P_SING]);
+            double sk = sel(F(rr > fabs(b)) * F(off_plane > 0.0), off_plane / rs,
                             sqrt(fmax(1.0 - ck * ck, 0.0)));
             double cpa = cpsi * P[P_CALPHA] + spsi * P[P_SALPHA];
             double spa = spsi * P[P_CALPHA] - cpsi * P[P_SALPHA];
@@ -363,20 +395,20 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
                 double d0 = cz0 - P[P_P2];
                 double d1 = (cx * P[P_E0] + cy * P[P_E0 + 1]) - P[P_P2 + 1];
                 double D = sqrt(d0 * d0 + d1 * d1);
-                long elbow_unreach = (D > l2 + l3 + reach) | (D < fabs(l2 - l3) - reach);
+                double elbow_unreach = fmax(F(D > l2 + l3 + reach), F(D < fabs(l2 - l3) - reach));
                 /* sssa_cs(D, l2, l3), branch-free */
-                long lo_deg = D <= fabs(l2 - l3), hi_deg = D >= l2 + l3;
+                double lo_deg = F(D <= fabs(l2 - l3)), hi_deg = F(D >= l2 + l3);
                 double big = fmax(l2, l3), small = fmin(l2, l3);
                 double mu = sel(small >= D, D - (big - small), small - (big - D));
                 double num = ((big - small) + D) * mu;
                 double den = (big + (small + D)) * ((big - D) + small);
-                double tt = sqrt(fmax(num, 0.0) / sel(lo_deg | hi_deg, 1.0, den));
+                double tt = sqrt(fmax(num, 0.0) / sel(fmax(lo_deg, hi_deg), 1.0, den));
                 double t2 = tt * tt;
-                double gamma = blend(lo_deg | hi_deg, sel(lo_deg, 0.0, PI), 2.0 * atan(tt));
+                double gamma = blend(fmax(lo_deg, hi_deg), sel(lo_deg, 0.0, PI), 2.0 * atan2_v(tt, 1.0));
                 double cg = sel(lo_deg, 1.0, sel(hi_deg, -1.0, (1.0 - t2) / (1.0 + t2)));
-                double sg = sel(lo_deg | hi_deg, 0.0, (2.0 * tt) / (1.0 + t2));
+                double sg = sel(fmax(lo_deg, hi_deg), 0.0, (2.0 * tt) / (1.0 + t2));
                 double acos_e = PI - gamma;
-                long elbow_singular = fabs(sg) < ELBOW_TOL;
+                double elbow_singular = F(fabs(sg) < ELBOW_TOL);
                 double tX[9], X1[9];
                 turn_z(X, cs, sn, tX);
                 mul3(P + P_POST1T, tX, X1);
@@ -389,9 +421,9 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
                     double V0 = P[P_L2V] + cp * P[P_L3V] - sp * P[P_L3V + 1];
                     double V1 = P[P_L2V + 1] + sp * P[P_L3V] + cp * P[P_L3V + 1];
                     double dot = d0 * V0 + d1 * V1, cross = d1 * V0 - d0 * V1;
-                    double m2 = s2 * atan2(cross, dot), m3 = s3 * phi;
+                    double m2 = s2 * atan2_v(cross, dot), m3 = s3 * phi;
                     double nv = D * sqrt(V0 * V0 + V1 * V1);
-                    long nz = nv > 0.0;
+                    double nz = F(nv > 0.0);
                     double nvs = sel(nz, nv, 1.0);
                     double c_2 = sel(nz, dot / nvs, 1.0), s_2 = sel(nz, s2 * (cross / nvs), 0.0);
                     double t1[9], tq[9], Z[9], Y[9];
@@ -400,42 +432,42 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
                     turn_y(tq, cp, s3 * sp, Z);
                     mul3(P + P_C3, Z, Y);
                     double sb = sqrt(Y[2] * Y[2] + Y[5] * Y[5]);
-                    double m5 = atan2(sb, Y[8]), m4 = atan2(Y[5], Y[2]);
-                    double m6 = atan2(Y[7], -Y[6]);
+                    double m5 = atan2_v(sb, Y[8]), m4 = atan2_v(Y[5], Y[2]);
+                    double m6 = atan2_v(Y[7], -Y[6]);
                     /* next to gimbal lock: m4 from what is left once m5 and m6 are
                      * undone; cos/sin of m5, m6 from the values whose atan2 they are */
-                    long lock = sb < GIMBAL_EPS, nearlock = sb < SINGULAR_TOL;
+                    double lock = F(sb < GIMBAL_EPS), nearlock = F(sb < SINGULAR_TOL);
                     double h5 = sqrt(sb * sb + Y[8] * Y[8]);
                     double h6 = sqrt(Y[7] * Y[7] + Y[6] * Y[6]);
-                    long free6 = (!lock) & (h6 > 0.0);
-                    double cb = sel(h5 > 0.0, Y[8] / sel(h5 > 0.0, h5, 1.0), 1.0);
-                    double sbb = sel(h5 > 0.0, sb / sel(h5 > 0.0, h5, 1.0), 0.0);
+                    double free6 = (1.0 - lock) * F(h6 > 0.0);
+                    double cb = sel(F(h5 > 0.0), Y[8] / sel(F(h5 > 0.0), h5, 1.0), 1.0);
+                    double sbb = sel(F(h5 > 0.0), sb / sel(F(h5 > 0.0), h5, 1.0), 0.0);
                     double cc = sel(free6, -Y[6] / sel(free6, h6, 1.0), 1.0);
                     double sc = sel(free6, Y[7] / sel(free6, h6, 1.0), 0.0);
                     double r0 = cb * cc, r1 = -cb * sc, r2 = sbb;
-                    double m4l = atan2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
+                    double m4l = atan2_v(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
                                        Y[0] * r0 + Y[1] * r1 + Y[2] * r2);
                     m4 = blend(nearlock, m4l, m4);
                     m6 = s6 * blend(lock, 0.0, m6);
-                    long wrist_singular = nearlock;
+                    double wrist_singular = nearlock;
                     double f5 = -m5;
-                    long ok0, ok1, ok2, ok3, ok4, ok5, ok3f, ok4f, ok5f;
+                    double ok0, ok1, ok2, ok3, ok4, ok5, ok3f, ok4f, ok5f;
                     double a0 = rw_v(wrap1(joint(P, 0, m1)), P[P_LO], P[P_HI], wide[0], &ok0);
                     double a1 = rw_v(wrap1(joint(P, 1, m2)), P[P_LO + 1], P[P_HI + 1], wide[1], &ok1);
                     double a2 = rw_v(wrap1(joint(P, 2, m3)), P[P_LO + 2], P[P_HI + 2], wide[2], &ok2);
-                    long arm_inside = ok0 & ok1 & ok2;
+                    double arm_inside = ok0 * ok1 * ok2;
                     double j5 = joint(P, 4, m5);
-                    long unreach = shoulder_unreach | elbow_unreach;
-                    long singular = shoulder_singular | elbow_singular | wrist_singular;
-                    long flip = j5 < 0.0;
+                    double unreach = fmax(shoulder_unreach, elbow_unreach);
+                    double singular = fmax(fmax(shoulder_singular, elbow_singular), wrist_singular);
+                    double flip = F(j5 < 0.0);
                     double v3 = rw_v(wrap1(joint(P, 3, m4)), P[P_LO + 3], P[P_HI + 3], wide[3], &ok3);
                     double v4 = rw_v(wrap1(j5), P[P_LO + 4], P[P_HI + 4], wide[4], &ok4);
                     double v5 = rw_v(wrap1(joint(P, 5, m6)), P[P_LO + 5], P[P_HI + 5], wide[5], &ok5);
                     double f3 = rw_v(wrap1(joint(P, 3, m4 + PI)), P[P_LO + 3], P[P_HI + 3], wide[3], &ok3f);
                     double f4 = rw_v(wrap1(joint(P, 4, f5)), P[P_LO + 4], P[P_HI + 4], wide[4], &ok4f);
                     double f6 = rw_v(wrap1(joint(P, 5, m6 + PI * s6)), P[P_LO + 5], P[P_HI + 5], wide[5], &ok5f);
-                    int64_t wn = rank_v(unreach, arm_inside & ok3 & ok4 & ok5, singular);
-                    int64_t wf = rank_v(unreach, arm_inside & ok3f & ok4f & ok5f, singular);
+                    double wn = rank_v(unreach, arm_inside * ok3 * ok4 * ok5, singular);
+                    double wf = rank_v(unreach, arm_inside * ok3f * ok4f * ok5f, singular);
                     long k = 4 * s + 2 * e;  /* k: no flip (sin q5 >= 0), k + 1: flip */
                     Qs[6 * k][j] = a0; Qs[6 * k + 1][j] = a1; Qs[6 * k + 2][j] = a2;
                     Qs[6 * k + 6][j] = a0; Qs[6 * k + 7][j] = a1; Qs[6 * k + 8][j] = a2;
@@ -454,7 +486,7 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
             double *qi = q + 48 * (i0 + j);
             int64_t *wi = w + 8 * (i0 + j);
             for (int k = 0; k < 48; k++) qi[k] = Qs[k][j];
-            for (int k = 0; k < 8; k++) wi[k] = Ws[k][j];
+            for (int k = 0; k < 8; k++) wi[k] = (int64_t)Ws[k][j];
         }
     }
     return 0;

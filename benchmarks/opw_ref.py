@@ -14,7 +14,7 @@ import numpy as np
 SOURCE = Path(__file__).resolve().parent / "opw_ref.c"
 #: gcc flags of the two builds: the plain loop, and the one written to vectorise
 FLAGS = {"plain": ["-O3", "-march=native", "-DOPW_PLAIN"],
-         "simd": ["-O3", "-march=native", "-ffast-math", "-fopenmp-simd"]}
+         "simd": ["-O3", "-march=native", "-ffast-math"]}
 
 
 def gcc() -> str | None:
