@@ -545,10 +545,17 @@ def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
     ]
 
 
-def _vector_calls(lib_path: str) -> int:
-    """How many libmvec (``_ZGV...``) calls the compiled library makes."""
-    out = subprocess.run(["objdump", "-d", lib_path], capture_output=True, text=True)
-    return sum(1 for line in out.stdout.splitlines() if "call" in line and "_ZGV" in line)
+def _packed(lib_path: str) -> str:
+    """Packed-double instructions on 256/512-bit registers in the compiled library
+    (``objdump -d``; "?" without objdump): how far gcc vectorised it."""
+    import re
+
+    try:
+        out = subprocess.run(["objdump", "-d", lib_path], capture_output=True, text=True)
+    except OSError:
+        return "?"
+    pat = re.compile(r"\s(v\w+pd)\s.*%[yz]mm")
+    return str(sum(1 for line in out.stdout.splitlines() if pat.search(line)))
 
 
 def bench_simd(n: int = 1_000_000, repeats: int = 3) -> None:
@@ -579,8 +586,8 @@ def bench_simd(n: int = 1_000_000, repeats: int = 3) -> None:
         d = np.abs(np.angle(np.exp(1j * (qc - q))))[ok]
         print(f"\n{kind} C ({' '.join(opw_ref.FLAGS[kind])}): warnings equal on "
               f"{(wc == w).mean() * 100:.3f} % of configurations, largest difference on "
-              f"reached ones {d.max():.1e} rad, libmvec calls in the library: "
-              f"{_vector_calls(str(folder / f'opw_{kind}.so'))}")
+              f"reached ones {d.max():.1e} rad, packed-double ymm/zmm instructions in the library: "
+              f"{_packed(str(folder / f'opw_{kind}.so'))}")
         runs.append((f"C, {kind}", lambda f=f, qc=qc, wc=wc: f(T, P, qc, wc)))
     runs.append(("OPW kernel, bare K.solve", lambda: K.solve(T, P, q, w)))
     runs.append(("host.inverse through 17", lambda: h.inverse(T, number=17)))
