@@ -559,7 +559,8 @@ def _packed(lib_path: str) -> str:
 
 
 def bench_simd(n: int = 1_000_000, repeats: int = 3) -> None:
-    """17 against the SIMD limit: plain C, C written to vectorise (benchmarks/opw_ref.c),
+    """17 against the SIMD limit: plain C, C written to vectorise (benchmarks/opw_ref.c,
+    with the kernels' atan2 polynomial and with libmvec's),
     the bare kernel and host.inverse, one thread each, n KR 125/2 poses, ns a pose, in one
     run; the load before each figure. Skipped (with a note) without gcc."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -578,7 +579,7 @@ def bench_simd(n: int = 1_000_000, repeats: int = 3) -> None:
     K.solve(T, P, q, w)
     folder = Path(tempfile.mkdtemp(prefix="opw_ref_"))
     runs: list[tuple[str, Callable[[], object]]] = []
-    for kind in ("plain", "simd"):
+    for kind in ("plain", "simd", "libmvec"):
         f = opw_ref.solver(opw_ref.build(kind, folder), kind)
         qc, wc = np.empty_like(q), np.empty_like(w)
         f(T, P, qc, wc)

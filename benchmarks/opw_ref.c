@@ -257,7 +257,7 @@ void opw_plain(int64_t n, const double *T, const double *P, double *q, int64_t *
 
 /* atan2 written for lanes: the kernels' own polynomial (er_dvlp/_kernels/_scalar.py,
  * atan(u) = u + u s g(s), s = u^2, |u| <= tan(pi/8)) behind branch-free octant selects;
- * gcc 12 did not turn libm's atan2 into libmvec calls in this loop (docs/performance.md) */
+ * the default build of opw_simd (-DOPW_LIBMVEC: libmvec's instead) */
 INL double atan_small(double u) {
     const double g0 = -0.3333333333333333, g1 = 0.19999999999994977,
                  g2 = -0.14285714284521767, g3 = 0.11111111002659595,
@@ -288,6 +288,18 @@ INL double atan2_v(double y, double x) {
 /* flags are doubles 0.0 / 1.0 (and: *, or: fmax), so that every select is one of
  * doubles: gcc 12 did not vectorise the loop with long flags (mixed mask types) */
 #define F(c) ((c) ? 1.0 : 0.0)
+
+/* -DOPW_LIBMVEC: libm's atan2/atan/acos, which gcc turns into libmvec's vector
+ * versions under -ffast-math; else the polynomial above (acos and atan through it) */
+#ifdef OPW_LIBMVEC
+#define ATAN2 atan2
+#define ATAN atan
+#define ACOS acos
+#else
+#define ATAN2 atan2_v
+#define ATAN(t) atan2_v(t, 1.0)
+#define ACOS(c) atan2_v(sqrt(fmax((1.0 - (c)) * (1.0 + (c)), 0.0)), c)
+#endif
 
 INL double sel(double c, double a, double b) { return c != 0.0 ? a : b; }
 
@@ -372,11 +384,11 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
             double rr = sqrt(cx0 * cx0 + cy0 * cy0);
             double pos = F(rr > 0.0);
             double rs = sel(pos, rr, 1.0);
-            double psi = blend(pos, atan2_v(cy0, cx0), 0.0);
+            double psi = blend(pos, ATAN2(cy0, cx0), 0.0);
             double ck = sel(pos, fmin(fmax(b / rs, -1.0), 1.0),
                             sel(b > 0.0, 1.0, sel(b < 0.0, -1.0, 0.0)));
             double cpsi = sel(pos, cx0 / rs, 1.0), spsi = sel(pos, cy0 / rs, 0.0);
-            double kappa = atan2_v(sqrt(fmax((1.0 - ck) * (1.0 + ck), 0.0)), ck);
+            double kappa = ACOS(ck);
             double shoulder_unreach = F(rr < fabs(b) - reach);
             double off_plane = sqrt(fmax(rr * rr - b * b, 0.0));
             double shoulder_singular = F(off_plane < P[P_SING]);
@@ -404,7 +416,7 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
                 double den = (big + (small + D)) * ((big - D) + small);
                 double tt = sqrt(fmax(num, 0.0) / sel(fmax(lo_deg, hi_deg), 1.0, den));
                 double t2 = tt * tt;
-                double gamma = blend(fmax(lo_deg, hi_deg), sel(lo_deg, 0.0, PI), 2.0 * atan2_v(tt, 1.0));
+                double gamma = blend(fmax(lo_deg, hi_deg), sel(lo_deg, 0.0, PI), 2.0 * ATAN(tt));
                 double cg = sel(lo_deg, 1.0, sel(hi_deg, -1.0, (1.0 - t2) / (1.0 + t2)));
                 double sg = sel(fmax(lo_deg, hi_deg), 0.0, (2.0 * tt) / (1.0 + t2));
                 double acos_e = PI - gamma;
@@ -421,7 +433,7 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
                     double V0 = P[P_L2V] + cp * P[P_L3V] - sp * P[P_L3V + 1];
                     double V1 = P[P_L2V + 1] + sp * P[P_L3V] + cp * P[P_L3V + 1];
                     double dot = d0 * V0 + d1 * V1, cross = d1 * V0 - d0 * V1;
-                    double m2 = s2 * atan2_v(cross, dot), m3 = s3 * phi;
+                    double m2 = s2 * ATAN2(cross, dot), m3 = s3 * phi;
                     double nv = D * sqrt(V0 * V0 + V1 * V1);
                     double nz = F(nv > 0.0);
                     double nvs = sel(nz, nv, 1.0);
@@ -432,8 +444,8 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
                     turn_y(tq, cp, s3 * sp, Z);
                     mul3(P + P_C3, Z, Y);
                     double sb = sqrt(Y[2] * Y[2] + Y[5] * Y[5]);
-                    double m5 = atan2_v(sb, Y[8]), m4 = atan2_v(Y[5], Y[2]);
-                    double m6 = atan2_v(Y[7], -Y[6]);
+                    double m5 = ATAN2(sb, Y[8]), m4 = ATAN2(Y[5], Y[2]);
+                    double m6 = ATAN2(Y[7], -Y[6]);
                     /* next to gimbal lock: m4 from what is left once m5 and m6 are
                      * undone; cos/sin of m5, m6 from the values whose atan2 they are */
                     double lock = F(sb < GIMBAL_EPS), nearlock = F(sb < SINGULAR_TOL);
@@ -445,7 +457,7 @@ int opw_simd(int64_t n, const double *T, const double *P, double *q, int64_t *w)
                     double cc = sel(free6, -Y[6] / sel(free6, h6, 1.0), 1.0);
                     double sc = sel(free6, Y[7] / sel(free6, h6, 1.0), 0.0);
                     double r0 = cb * cc, r1 = -cb * sc, r2 = sbb;
-                    double m4l = atan2_v(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
+                    double m4l = ATAN2(Y[3] * r0 + Y[4] * r1 + Y[5] * r2,
                                        Y[0] * r0 + Y[1] * r1 + Y[2] * r2);
                     m4 = blend(nearlock, m4l, m4);
                     m6 = s6 * blend(lock, 0.0, m6);

@@ -14,7 +14,8 @@ import numpy as np
 SOURCE = Path(__file__).resolve().parent / "opw_ref.c"
 #: gcc flags of the two builds: the plain loop, and the one written to vectorise
 FLAGS = {"plain": ["-O3", "-march=native", "-DOPW_PLAIN"],
-         "simd": ["-O3", "-march=native", "-ffast-math"]}
+         "simd": ["-O3", "-march=native", "-ffast-math"],
+         "libmvec": ["-O3", "-march=native", "-ffast-math", "-DOPW_LIBMVEC"]}
 
 
 def gcc() -> str | None:
@@ -23,7 +24,8 @@ def gcc() -> str | None:
 
 
 def build(kind: str, folder: Path | None = None) -> ctypes.CDLL:
-    """Compile opw_ref.c for ``kind`` ("plain" or "simd") into a shared library and load
+    """Compile opw_ref.c for ``kind`` ("plain", "simd": the kernels' atan2 polynomial in
+    lanes, or "libmvec": glibc's vector atan2/atan/acos) into a shared library and load
     it (RuntimeError without gcc)."""
     cc = gcc()
     if cc is None:

@@ -24,7 +24,7 @@ pytestmark = pytest.mark.skipif(opw_ref.gcc() is None, reason="no gcc: C referen
 def libs(tmp_path_factory):
     folder = tmp_path_factory.mktemp("opw_ref")
     return {kind: opw_ref.solver(opw_ref.build(kind, folder), kind)
-            for kind in ("plain", "simd")}
+            for kind in ("plain", "simd", "libmvec")}
 
 
 def _targets(robot, n, seed):
@@ -56,7 +56,7 @@ def _agree(q, w, qc, wc):
     assert (w == 1).any() and (w == 0).any()  # both kinds were exercised
 
 
-@pytest.mark.parametrize("kind", ["plain", "simd"])
+@pytest.mark.parametrize("kind", ["plain", "simd", "libmvec"])
 def test_c_reference_agrees_with_the_kernel_on_the_kr125(libs, kind):
     r = er.Host(ROBOTS / "kr125_universal.toml", entry_points=False).robot
     K, P = opw.kernel_of(r)
