@@ -590,6 +590,20 @@ def bench_simd(n: int = 1_000_000, repeats: int = 3) -> None:
               f"reached ones {d.max():.1e} rad, packed-double ymm/zmm instructions in the library: "
               f"{_packed(str(folder / f'opw_{kind}.so'))}")
         runs.append((f"C, {kind}", lambda f=f, qc=qc, wc=wc: f(T, P, qc, wc)))
+    import re
+
+    import opw_lanes
+
+    ql, wl = np.empty_like(q), np.empty_like(w)
+    opw_lanes.solve(T, P, ql, wl)
+    d = np.abs(np.angle(np.exp(1j * (ql - q))))[w != 1]
+    asm = opw_lanes._lanes.inspect_asm(opw_lanes._lanes.signatures[0])
+    packed = len(re.findall(r"\sv\w+pd\s.*%[yz]mm", asm)) if len(asm) > 100 else "? (cached)"
+    print(f"\nnumba block (benchmarks/opw_lanes.py, an experiment): warnings equal on "
+          f"{(wl == w).mean() * 100:.3f} %, largest difference {d.max():.1e} rad, "
+          f"packed-double ymm/zmm instructions in its block loop: {packed}")
+    runs.append(("numba block of the vectorised C (experiment)",
+                 lambda: opw_lanes.solve(T, P, ql, wl)))
     runs.append(("OPW kernel, bare K.solve", lambda: K.solve(T, P, q, w)))
     runs.append(("host.inverse through 17", lambda: h.inverse(T, number=17)))
     print()
