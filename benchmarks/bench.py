@@ -599,9 +599,11 @@ def bench_simd(n: int = 1_000_000, repeats: int = 3) -> None:
     d = np.abs(np.angle(np.exp(1j * (ql - q))))[w != 1]
     asm = opw_lanes._lanes.inspect_asm(opw_lanes._lanes.signatures[0])
     packed = len(re.findall(r"\sv\w+pd\s.*%[yz]mm", asm)) if len(asm) > 100 else "? (cached)"
+    ir = opw_lanes._lanes.inspect_llvm(opw_lanes._lanes.signatures[0])
     print(f"\nnumba block (benchmarks/opw_lanes.py, an experiment): warnings equal on "
           f"{(wl == w).mean() * 100:.3f} %, largest difference {d.max():.1e} rad, "
-          f"packed-double ymm/zmm instructions in its block loop: {packed}")
+          f"packed-double ymm/zmm instructions in its block: {packed}, vector loops in "
+          f"its LLVM IR: {ir.count('vector.body:')}")
     runs.append(("numba block of the vectorised C (experiment)",
                  lambda: opw_lanes.solve(T, P, ql, wl)))
     runs.append(("OPW kernel, bare K.solve", lambda: K.solve(T, P, q, w)))

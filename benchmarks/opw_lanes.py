@@ -1,6 +1,8 @@
 """An experiment, not the SDK's kernel: benchmarks/opw_ref.c's vectorised block
 (``opw_simd``, KR 125/2 layout) written in numba, to see whether numba puts 17's math in
-SIMD lanes the way gcc does. ``bench.py simd`` times it beside the C and the kernel; its
+SIMD lanes the way gcc does. The block runs in three stages with the targets innermost
+(per target, per shoulder, per configuration; scratch arrays between them), the
+parameters as a tuple. ``bench.py simd`` times it beside the C and the kernel; its
 answers are the C's (fast-math, ~1e-10 rad from the kernel), not the kernel's 1e-12.
 """
 
@@ -19,6 +21,15 @@ B = 64
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 FM = True
+
+
+# P and the flags as tuples inside the block: loads from arrays that LLVM cannot prove
+# apart from the stores into Qs, Ws and the scratch (numba passes no "noalias") would
+# need run-time overlap checks for every one of them
+_src = "def _ptuple(P):\n    return (" + ", ".join(f"P[{i}]" for i in range(K.NP)) + ")\n"
+_ns: dict = {}
+exec(_src, _ns)  # the 126-tuple written out
+_ptuple = numba.njit(inline="always")(_ns["_ptuple"])
 
 
 @numba.njit(fastmath=FM, inline="always")
@@ -113,7 +124,12 @@ def _turn_y(M, c, s):
 
 
 @numba.njit(fastmath=FM, error_model="numpy")
-def _lanes(Ts, P, Qs, Ws, wide):
+def _lanes(Ts, Pa, Qs, Ws, widea, A, Bs):
+    """One block in stages, targets innermost: A the per-target values, Bs those of
+    each shoulder (scratch, structure-of-arrays)."""
+    P = _ptuple(Pa)
+    wide = (widea[0], widea[1], widea[2], widea[3], widea[4], widea[5])
+    nb = Ts.shape[1]
     b = P[K.P_B]
     reach = P[K.P_REACH]
     s2 = P[K.P_S2]
@@ -129,7 +145,7 @@ def _lanes(Ts, P, Qs, Ws, wide):
     c0 = P[K.P_CTIP]
     c1 = P[K.P_CTIP + 1]
     c2 = P[K.P_CTIP + 2]
-    for j in range(B):
+    for j in range(nb):
         wb0 = Ts[0, j] * c0 + Ts[1, j] * c1 + Ts[2, j] * c2 + Ts[3, j]
         wb1 = Ts[4, j] * c0 + Ts[5, j] * c1 + Ts[6, j] * c2 + Ts[7, j]
         wb2 = Ts[8, j] * c0 + Ts[9, j] * c1 + Ts[10, j] * c2 + Ts[11, j]
@@ -155,8 +171,42 @@ def _lanes(Ts, P, Qs, Ws, wide):
         sk = off_plane / rs if (rr > abs(b)) and (off_plane > 0.0) else sk0
         cpa = cpsi * P[K.P_CALPHA] + spsi * P[K.P_SALPHA]
         spa = spsi * P[K.P_CALPHA] - cpsi * P[K.P_SALPHA]
-        for s in range(2):
-            side = 1.0 - 2.0 * s
+        A[0, j] = psi
+        A[1, j] = kappa
+        A[2, j] = ck
+        A[3, j] = sk
+        A[4, j] = cpa
+        A[5, j] = spa
+        A[6, j] = cx0
+        A[7, j] = cy0
+        A[8, j] = cz0
+        A[9, j] = sh_unreach
+        A[10, j] = sh_sing
+        A[11, j] = X[0]
+        A[12, j] = X[1]
+        A[13, j] = X[2]
+        A[14, j] = X[3]
+        A[15, j] = X[4]
+        A[16, j] = X[5]
+        A[17, j] = X[6]
+        A[18, j] = X[7]
+        A[19, j] = X[8]
+    for s in range(2):
+        side = 1.0 - 2.0 * s
+        for j in range(nb):
+            psi = A[0, j]
+            kappa = A[1, j]
+            ck = A[2, j]
+            sk = A[3, j]
+            cpa = A[4, j]
+            spa = A[5, j]
+            cx0 = A[6, j]
+            cy0 = A[7, j]
+            cz0 = A[8, j]
+            sh_unreach = A[9, j]
+            sh_sing = A[10, j]
+            X = (A[11, j], A[12, j], A[13, j], A[14, j], A[15, j], A[16, j], A[17, j],
+                 A[18, j], A[19, j])
             m1 = psi - P[K.P_ALPHA] + side * kappa
             cs = cpa * ck - side * spa * sk
             sn = spa * ck + side * cpa * sk
@@ -181,7 +231,39 @@ def _lanes(Ts, P, Qs, Ws, wide):
             acos_e = PI - gamma
             el_sing = _f(abs(sg) < 1e-5)
             X1 = _mul(post1t, _turn_z(X, cs, sn))
-            for e in range(2):
+            Bs[s, 0, j] = m1
+            Bs[s, 1, j] = d0
+            Bs[s, 2, j] = d1
+            Bs[s, 3, j] = D
+            Bs[s, 4, j] = acos_e
+            Bs[s, 5, j] = cg
+            Bs[s, 6, j] = sg
+            Bs[s, 7, j] = max(sh_unreach, el_unreach)
+            Bs[s, 8, j] = max(sh_sing, el_sing)
+            Bs[s, 9, j] = X1[0]
+            Bs[s, 10, j] = X1[1]
+            Bs[s, 11, j] = X1[2]
+            Bs[s, 12, j] = X1[3]
+            Bs[s, 13, j] = X1[4]
+            Bs[s, 14, j] = X1[5]
+            Bs[s, 15, j] = X1[6]
+            Bs[s, 16, j] = X1[7]
+            Bs[s, 17, j] = X1[8]
+    for s in range(2):
+        side = 1.0 - 2.0 * s
+        for e in range(2):
+            for j in range(nb):
+                m1 = Bs[s, 0, j]
+                d0 = Bs[s, 1, j]
+                d1 = Bs[s, 2, j]
+                D = Bs[s, 3, j]
+                acos_e = Bs[s, 4, j]
+                cg = Bs[s, 5, j]
+                sg = Bs[s, 6, j]
+                unreach_s = Bs[s, 7, j]
+                sing_s = Bs[s, 8, j]
+                X1 = (Bs[s, 9, j], Bs[s, 10, j], Bs[s, 11, j], Bs[s, 12, j], Bs[s, 13, j],
+                      Bs[s, 14, j], Bs[s, 15, j], Bs[s, 16, j], Bs[s, 17, j])
                 sigma = side * (1.0 - 2.0 * e)
                 phi = sigma * acos_e - P[K.P_DELTA]
                 cp = -cg * P[K.P_CDELTA] + sigma * sg * P[K.P_SDELTA]
@@ -225,8 +307,8 @@ def _lanes(Ts, P, Qs, Ws, wide):
                 a2, ok2 = _rwj(P, 2, _joint(P, 2, m3), wide)
                 arm = ok0 * ok1 * ok2
                 j5 = _joint(P, 4, m5)
-                unreach = max(sh_unreach, el_unreach)
-                singular = max(max(sh_sing, el_sing), _f(near))
+                unreach = unreach_s
+                singular = max(sing_s, _f(near))
                 flip = j5 < 0.0
                 v3, ok3 = _rwj(P, 3, _joint(P, 3, m4), wide)
                 v4, ok4 = _rwj(P, 4, j5, wide)
@@ -253,6 +335,9 @@ def _lanes(Ts, P, Qs, Ws, wide):
                 Ws[k + 1, j] = wn if flip else wf
 
 
+
+
+
 @numba.njit(error_model="numpy")
 def solve(T, P, q, w):
     """The 8 configurations of T (n, 4, 4) into q (n, 8, 6), w (n, 8), block by block."""
@@ -263,6 +348,8 @@ def solve(T, P, q, w):
     Ts = np.empty((12, B))
     Qs = np.empty((48, B))
     Ws = np.empty((8, B))
+    A = np.empty((20, B))
+    Bs = np.empty((2, 18, B))
     for i0 in range(0, n, B):
         m = min(B, n - i0)
         for j in range(B):
@@ -270,7 +357,7 @@ def solve(T, P, q, w):
             for r in range(3):
                 for c in range(4):
                     Ts[4 * r + c, j] = T[t, r, c]
-        _lanes(Ts, P, Qs, Ws, wide)
+        _lanes(Ts, P, Qs, Ws, wide, A, Bs)
         for j in range(m):
             for k in range(8):
                 for d in range(6):
