@@ -32,8 +32,13 @@ def build(kind: str, folder: Path | None = None) -> ctypes.CDLL:
         raise RuntimeError("no gcc on PATH: the C reference cannot be built")
     folder = Path(folder or tempfile.mkdtemp(prefix="opw_ref_"))
     out = folder / f"opw_{kind}.so"
-    subprocess.run([cc, *FLAGS[kind], "-shared", "-fPIC", "-o", str(out), str(SOURCE),
-                    "-lm"], check=True)
+    obj = folder / f"opw_{kind}.o"
+    # compile and link apart: linked with -ffast-math, gcc adds crtfastmath.o, whose
+    # constructor sets flush-to-zero and denormals-are-zero for the whole process on
+    # loading (the tests after this one, and the kernel timed beside it, then saw FTZ)
+    subprocess.run([cc, *FLAGS[kind], "-fPIC", "-c", "-o", str(obj), str(SOURCE)],
+                   check=True)
+    subprocess.run([cc, "-shared", "-o", str(out), str(obj), "-lm"], check=True)
     lib = ctypes.CDLL(str(out))
     fn = lib.opw_plain if kind == "plain" else lib.opw_simd
     fn.restype = None if kind == "plain" else ctypes.c_int

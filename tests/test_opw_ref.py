@@ -78,3 +78,12 @@ def test_vectorised_c_refuses_a_layout_it_is_not_written_for(libs):
     P[kernel.P_AX] = 1.0  # axis 1 about y: not the layout the vectorised C is written for
     with pytest.raises(ValueError, match="not the KR 125/2 layout"):
         libs["simd"](np.eye(4)[None], P, np.empty((1, 8, 6)), np.empty((1, 8), np.int64))
+
+
+def test_loading_the_fast_math_builds_keeps_subnormals(libs):
+    # linked with -ffast-math, the library's crtfastmath.o set flush-to-zero for the whole
+    # process on loading: the tests that ran after this module then failed
+    # (tests/test_solver_opw.py's random robots raised FloatingPointError)
+    assert libs  # all three loaded
+    assert float(np.array([1e-310])[0] * 1.0) == 1e-310
+    assert np.nextafter(0.0, 1.0) * 2.0 > 0.0
