@@ -30,9 +30,11 @@ def test_a_near_family_arm_says_why_17_does_not_apply_and_by_how_much(tmp_path):
                                     '<origin xyz="0 0.00000001 0" rpy="0 0 0"'))
     with pytest.warns(RobotFileWarning) as got:
         r = er.load_robot(p)
-    assert r.inverse.number == 14
+    # 16 takes it (axes 1, 2 meet): every solution, not 14's one; the warning names it
+    assert r.inverse.number == 16
     msg = " ".join(str(w.message) for w in got)
     assert "solver 17 (OPW) does not apply: axis 6 is 1e-05 mm off the wrist centre" in msg
+    assert "solver 16 (general 6R) is selected" in msg
     assert "tolerance" in msg and "mm" in msg
     with pytest.raises(er.KinematicsError, match="in any mounting") as exc:
         er.Host(r).inverse(r.forward([0.1] * 6), number=17)
