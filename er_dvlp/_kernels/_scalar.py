@@ -19,8 +19,8 @@ import numba
 import numpy as np
 from numba import float64, int64, types
 
-__all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "Vec", "_cross", "_dot", "_rot", "_v", "atan2",
-           "range1", "rank", "sssa_cs", "wrap1"]
+__all__ = ["CHECK_SIG", "GIMBAL_EPS", "RANGE_EPS", "RANGE_SIG", "SOLVER_SIG", "Vec", "_cross",
+           "_dot", "_rot", "_v", "atan2", "range1", "rank", "sssa_cs", "wrap1"]
 
 #: Signature of a solver kernel: targets (n, 4, 4) in any layout, read-only or not, the
 #: read-only parameter array, and the arrays it writes: joint values (n, configs, dofs),
@@ -28,6 +28,11 @@ __all__ = ["GIMBAL_EPS", "RANGE_EPS", "SOLVER_SIG", "Vec", "_cross", "_dot", "_r
 SOLVER_SIG = types.void(
     types.Array(float64, 3, "A", readonly=True), types.Array(float64, 1, "C", readonly=True),
     float64[:, :, ::1], int64[:, ::1])
+#: Signatures of a solver kernel's range entry points, ``solve_range(T, P, q, w, i0, i1)``
+#: and ``check_solve(A, tol, P, q, w, i0, i1)`` (GIL released: er_dvlp._kernels._parallel
+#: runs them on several threads at once, each on its own chunk of the batch).
+RANGE_SIG = int64(*SOLVER_SIG.args, int64, int64)
+CHECK_SIG = int64(SOLVER_SIG.args[0], float64, *SOLVER_SIG.args[1:], int64, int64)
 
 #: The values of er_dvlp.frames (kept here so that kernels never import numpy helpers).
 GIMBAL_EPS = 1e-12

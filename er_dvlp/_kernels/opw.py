@@ -18,7 +18,18 @@ import math
 import numba
 import numpy as np
 
-from ._scalar import GIMBAL_EPS, RANGE_EPS, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
+from ._scalar import (
+    CHECK_SIG,
+    GIMBAL_EPS,
+    RANGE_EPS,
+    RANGE_SIG,
+    SOLVER_SIG,
+    atan2,
+    range1,
+    rank,
+    sssa_cs,
+    wrap1,
+)
 from .host import _frame
 
 __all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
@@ -69,11 +80,6 @@ DOFS = 6
 #: Targets per chunk of a threaded batch (er_dvlp._kernels._parallel).
 GRAIN = 4096
 
-#: Signatures of the range entry points (GIL released: er_dvlp._kernels._parallel runs
-#: them on several threads at once, each on its own chunk of the batch).
-RANGE_SIG = numba.int64(*SOLVER_SIG.args, numba.int64, numba.int64)
-CHECK_SIG = numba.int64(SOLVER_SIG.args[0], numba.float64, *SOLVER_SIG.args[1:],
-                        numba.int64, numba.int64)
 
 
 @numba.njit(cache=True, error_model="numpy")

@@ -22,7 +22,9 @@ import numba
 import numpy as np
 
 from ._scalar import (
+    CHECK_SIG,
     GIMBAL_EPS,
+    RANGE_SIG,
     SOLVER_SIG,
     _cross,
     _dot,
@@ -90,11 +92,6 @@ DOFS = 6
 #: Targets per chunk of a threaded batch (er_dvlp._kernels._parallel).
 GRAIN = 4096
 
-#: Signatures of the range entry points (GIL released: er_dvlp._kernels._parallel runs
-#: them on several threads at once, each on its own chunk of the batch).
-RANGE_SIG = numba.int64(*SOLVER_SIG.args, numba.int64, numba.int64)
-CHECK_SIG = numba.int64(SOLVER_SIG.args[0], numba.float64, *SOLVER_SIG.args[1:],
-                        numba.int64, numba.int64)
 
 @numba.njit(cache=True, inline="always")
 def _angles(A: float, B: float, rhs: float, off: float) -> tuple[float, float]:
