@@ -108,6 +108,29 @@ def test_threaded_host_batches_equal_one_thread_bit_for_bit(monkeypatch, stem, n
     assert single.q.tobytes() == many.q[5].tobytes()
 
 
+@pytest.mark.parametrize(("stem", "number"), [("kr125_universal", 17), ("ur5_dh", 18),
+                                              ("sr6_dh", 19), ("kr125_standard", 15)])
+def test_the_fused_check_solves_what_the_single_check_hands_on(stem, number):
+    """check_solve reads a frame orthonormal to rounding in place and solves a projected
+    one from its copy: each answer is bit for bit that of the one-target path, which
+    always solves the checked copy (last row written exactly, rotation projected)."""
+    h = er.Host(ROBOTS / f"{stem}.toml", entry_points=False)
+    try:
+        h.entry(number)
+    except er.KinematicsError:
+        pytest.skip(f"slot {number} not on {stem}")
+    T = _targets(h.robot, 40, seed=3)
+    T[1, 3, :3] = [1e-9, -1e-9, 1e-9]  # a last row inside the tolerance, read as is
+    T[2, 3, 3] = 1.0 + 1e-9
+    T[3, :3, :3] += 1e-9  # projected
+    T[4, :3, :3] *= 1.0 + 1e-14  # orthonormal to rounding: read as is
+    many = h.inverse(T, number=number)
+    for i in range(T.shape[0]):
+        one = h.inverse(T[i], number=number)
+        assert one.q.tobytes() == many.q[i].tobytes(), i
+        assert one.warnings.tobytes() == many.warnings[i].tobytes(), i
+
+
 def test_the_first_refused_target_of_a_threaded_batch_is_named(monkeypatch):
     h = er.Host(ROBOTS / "kr125_universal.toml", entry_points=False)
     T = _targets(h.robot, 4 * BLOCK)

@@ -21,7 +21,7 @@ import numba as nb
 import numpy as np
 
 __all__ = ["PROJECT_ABOVE", "bad_answer", "bad_one", "check_target", "check_targets",
-           "frame_fault", "nearest_frame"]
+           "frame_fault", "frame_use", "nearest_frame"]
 
 #: A rotation whose ``R^T R`` differs from identity by more than this is projected onto
 #: SO(3); below it the frame is passed on bit for bit (rounding of a well-built frame).
@@ -122,6 +122,21 @@ def nearest_frame(T, out, keep):  # type: ignore[no-untyped-def]
 def _frame(T, tol, out):  # type: ignore[no-untyped-def]
     """Check one frame ``T (4, 4)`` into ``out (4, 4)``; True if it is accepted."""
     return frame_fault(T, tol) == 0 and nearest_frame(T, out, PROJECT_ABOVE)
+
+
+@nb.njit(cache=True, inline="always")
+def frame_use(T, tol, out):  # type: ignore[no-untyped-def]
+    """How a kernel's fused check-and-solve takes frame ``T (4, 4)``: -1 refused
+    (:func:`frame_fault`); 0 accepted as it is, its rotation orthonormal to rounding
+    (``PROJECT_ABOVE``: :func:`nearest_frame` would copy its top three rows bit for bit,
+    and the kernels read only those), so the solver reads ``T`` itself; 1 accepted and
+    projected into ``out`` (:func:`nearest_frame`), which the solver reads instead. The
+    answers are those of :func:`check_targets` then the solver, without the copy."""
+    if frame_fault(T, tol) != 0:
+        return -1
+    if _gram_error(T) <= PROJECT_ABOVE:
+        return 0
+    return 1 if nearest_frame(T, out, -1.0) else -1
 
 
 @nb.njit(nb.int64(nb.float64[:, :, :], nb.float64, nb.float64[:, :, :]), cache=True)

@@ -18,7 +18,7 @@ import numba
 import numpy as np
 
 from ._scalar import CHECK_SIG, RANGE_SIG, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
-from .host import _frame
+from .host import frame_use
 
 __all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
 
@@ -153,7 +153,11 @@ def check_solve(A: np.ndarray, tol: float, P: np.ndarray, q: np.ndarray, w: np.n
     target (its and later answers unwritten), or -1."""
     buf = np.empty((1, 4, 4))
     for i in range(i0, i1):
-        if not _frame(A[i], tol, buf[0]):
+        use = frame_use(A[i], tol, buf[0])
+        if use < 0:
             return i
-        _block(buf, P, i, i, i + 1, q, w)
+        if use == 0:  # orthonormal to rounding: solved from A itself, no copy
+            _block(A, P, 0, i, i + 1, q, w)
+        else:
+            _block(buf, P, i, i, i + 1, q, w)
     return -1
