@@ -20,7 +20,8 @@ import math
 import numba as nb
 import numpy as np
 
-__all__ = ["PROJECT_ABOVE", "bad_answer", "bad_one", "check_target", "check_targets",
+__all__ = ["CHUNK", "PROJECT_ABOVE", "bad_answer", "bad_one", "check_chunk", "check_target",
+           "check_targets",
            "frame_fault", "frame_use", "nearest_frame"]
 
 #: A rotation whose ``R^T R`` differs from identity by more than this is projected onto
@@ -137,6 +138,31 @@ def frame_use(T, tol, out):  # type: ignore[no-untyped-def]
     if _gram_error(T) <= PROJECT_ABOVE:
         return 0
     return 1 if nearest_frame(T, out, -1.0) else -1
+
+
+#: Targets a kernel's fused check-and-solve checks at a time (:func:`check_chunk`).
+CHUNK = 64
+
+
+@nb.njit(cache=True)
+def check_chunk(A, tol, c0, c1, buf):  # type: ignore[no-untyped-def]
+    """Check targets ``A[c0:c1]`` (at most :data:`CHUNK`) with :func:`frame_use`; returns
+    (the first refused index or -1, how many accepted ones need projecting). Where any
+    does, ``buf[i - c0]`` holds every accepted target as :func:`check_targets` writes it
+    (projected, or copied), and a kernel's ``check_solve`` solves the chunk from
+    ``buf``; where none does (the common case), from ``A`` itself, with no copy."""
+    projected = 0
+    end = c1
+    for i in range(c0, c1):
+        u = frame_use(A[i], tol, buf[i - c0])
+        if u < 0:
+            end = i
+            break
+        projected += u
+    if projected:
+        for i in range(c0, end):
+            nearest_frame(A[i], buf[i - c0], PROJECT_ABOVE)
+    return (-1 if end == c1 else end), projected
 
 
 @nb.njit(nb.int64(nb.float64[:, :, :], nb.float64, nb.float64[:, :, :]), cache=True)

@@ -18,7 +18,7 @@ import numba
 import numpy as np
 
 from ._scalar import CHECK_SIG, RANGE_SIG, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
-from .host import frame_use
+from .host import CHUNK, check_chunk
 
 __all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
 
@@ -149,15 +149,17 @@ def check_solve(A: np.ndarray, tol: float, P: np.ndarray, q: np.ndarray, w: np.n
                 i0: int, i1: int) -> int:
     """The host's check of targets ``A[i0:i1]`` (``er_dvlp._kernels.host.check_targets``:
     refused, or re-orthonormalised into a frame the solver sees) and :func:`solve` of
-    each accepted one, target by target in one pass; the index of the first refused
-    target (its and later answers unwritten), or -1."""
-    buf = np.empty((1, 4, 4))
-    for i in range(i0, i1):
-        use = frame_use(A[i], tol, buf[0])
-        if use < 0:
-            return i
-        if use == 0:  # orthonormal to rounding: solved from A itself, no copy
-            _block(A, P, 0, i, i + 1, q, w)
-        else:
-            _block(buf, P, i, i, i + 1, q, w)
+    each accepted one, in chunks of ``host.CHUNK`` (``host.check_chunk``); the index of
+    the first refused target (its and later answers unwritten), or -1."""
+    buf = np.empty((CHUNK, 4, 4))
+    for c0 in range(i0, i1, CHUNK):
+        c1 = min(c0 + CHUNK, i1)
+        bad, projected = check_chunk(A, tol, c0, c1, buf)
+        end = c1 if bad < 0 else bad
+        if projected == 0:  # all orthonormal to rounding: solved from A itself
+            _block(A, P, 0, c0, end, q, w)
+        else:  # from the checked copies
+            _block(buf, P, c0, c0, end, q, w)
+        if bad >= 0:
+            return bad
     return -1
