@@ -597,7 +597,7 @@ def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
     opt = nm.NumericalOptions.from_robot(hdh.robot)
     K, P = opw.kernel_of(h17.robot)
     qk, wk = np.empty((n, 8, 6)), np.empty((n, 8), dtype=np.int64)
-    grid = reach.Grid.box([500.0, 2500.0, -1000.0, 1000.0, 0.0, 2000.0], 200.0)
+    grid = reach.Grid.box([500.0, 2500.0, -1000.0, 1000.0, 0.0, 2000.0], 100.0)  # 9,261 voxels x 16
     ori = reach.parse_orientations("uniform:16")
     pairs = grid.size * len(ori)
     return [

@@ -86,11 +86,14 @@ def solve_block(job: Job, start: int, stop: int
     robot = host.robot
     P = job.grid.points(start, stop)
     v, m = len(P), len(job.rotations)
-    T = np.zeros((v, m, 4, 4))
-    T[:, :, :3, :3] = job.rotations
-    T[:, :, :3, 3] = P[:, None, :]
-    T[:, :, 3, 3] = 1.0
-    bTt = (T @ invT(robot.tool)).reshape(v * m, 4, 4)  # TCP -> TIP targets
+    # TCP targets (R_o, p_v) -> TIP targets (R_o, p_v) tTw^-1: the rotation and the
+    # offset depend on the orientation alone, so no product per target
+    iT = invT(robot.tool)
+    bTt = np.zeros((v, m, 4, 4))
+    bTt[:, :, :3, :3] = job.rotations @ iT[:3, :3]
+    bTt[:, :, :3, 3] = job.rotations @ iT[:3, 3] + P[:, None, :]
+    bTt[:, :, 3, 3] = 1.0
+    bTt = bTt.reshape(v * m, 4, 4)
     res = host.inverse(bTt, number=job.number, sub_id=job.sub_id)
     w = res.warnings.reshape(v, m, -1)
     if w.shape[2] != job.configs:
