@@ -704,16 +704,22 @@ def bench_threads(busy: int = 1) -> None:
           "process(es))\n")
     print("| batch | load | 1 thread | all threads | ratio | CPU all / CPU 1 |\n"
           "|---|---|---|---|---|---|")
+    ratios = []
     for label, count in (("as it is", 0), (f"+{busy} busy", busy)):
+        rates: dict[str, tuple[float, float]] = {}
         with Busy(count):
             for name, items, unit, f in work:
                 load = f"{os.getloadavg()[0]:.2f} ({label})"
                 t1, tk, c1, ck = _pair(_on_threads(1, f), _on_threads(None, f), repeat=7)
                 rate1, ratek = items / t1, items / tk
+                rates[name] = (rate1, ratek)
                 print(f"| {name} | {load} | {rate1 / 1e6:.3f} M {unit}/s | "
                       f"{ratek / 1e6:.3f} M {unit}/s | {ratek / rate1:.2f} | "
                       f"{ck / c1:.2f} |")
                 sys.stdout.flush()
+        h, b = rates[work[0][0]], rates[work[1][0]]
+        ratios.append(f"{label}: {h[0] / b[0]:.2f} on 1 thread, {h[1] / b[1]:.2f} on {k}")
+    print("\nhost.inverse / bare kernel (17, the first two rows): " + "; ".join(ratios))
 
 
 SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "ur": bench_ur,
