@@ -390,10 +390,9 @@ def check_solve(A: np.ndarray, tol: float, P: np.ndarray, q: np.ndarray, w: np.n
         c1 = min(c0 + CHUNK, i1)
         bad, projected = check_chunk(A, tol, c0, c1, buf)
         end = c1 if bad < 0 else bad
-        if projected == 0:  # all orthonormal to rounding: solved from A itself
-            _block(A, P, 0, c0, end, q, w)
-        else:  # from the checked copies
-            _block(buf, P, c0, c0, end, q, w)
+        # all orthonormal to rounding: solved from A itself, else from the checked copies
+        src, d = (A, 0) if projected == 0 else (buf, c0)
+        _block(src, P, d, c0, end, q, w)  # one call site: compiled once
         if bad >= 0:
             return bad
     return -1
