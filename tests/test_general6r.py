@@ -61,8 +61,11 @@ def random_structured(seed: int) -> er.Robot:
                    "offset": float(rng.choice([0.0, 45.0]))} for d, a, al in rows]
         r = er.Robot.from_dict({"name": f"random 6R arm {seed}", "kinematics": "dh",
                                 "joints": joints})
-        if g6.applies(r) is None:
-            return r
+        try:
+            g6.plan(r)  # the 1-D search's family (not the elimination's)
+        except KinematicsError:
+            continue
+        return r
     raise AssertionError("no random arm of the family")
 
 
@@ -148,7 +151,7 @@ def test_an_opw_arm_gets_the_same_8_as_17():
     from er_dvlp.solvers import opw
 
     robot = er.load_robot("kr125_dh")
-    assert g6.applies(robot) is None
+    assert g6.plan(robot).kind in ("meet", "parallel")
     Q = _sample(robot, N_POSES // 2, seed=4)
     T = robot.forward(Q)
     q16, w16 = g6.solve(robot, T)
@@ -231,11 +234,14 @@ def test_same_solution_sets_as_ik_geo_on_the_ur_family(make):
 
 
 def test_refusals_say_why():
-    why = g6.applies(random_general(1))
-    assert why is not None and "no two consecutive axes meet" in why and "mm" in why
+    """The 1-D search's plan refuses a general arm (saying why); 16 takes it by
+    elimination (tests/test_general6r_elim.py); 16 refuses what is not six rotary axes."""
+    with pytest.raises(KinematicsError, match="no two consecutive axes meet.*mm"):
+        g6.plan(random_general(1))
+    assert g6.applies(random_general(1)) is None
     assert "7 axes" in g6.applies(er.load_robot(DATA / "panda.urdf"))
     with pytest.raises(KinematicsError, match="solver 16 does not apply"):
-        g6.solve(random_general(2), np.eye(4)[None])
+        g6.solve(er.load_robot(DATA / "panda.urdf"), np.eye(4)[None])
     assert g6.applies(_crx()) is None and g6.applies(_gofa()) is None
 
 

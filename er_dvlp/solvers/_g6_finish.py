@@ -11,7 +11,7 @@ from numpy.typing import NDArray
 from ..robot import Robot
 from ..warnings import Warn
 from ._common import REACH_TOL
-from ._g6_plan import Plan, _dangle
+from ._g6_plan import _dangle
 
 __all__ = ["CONFIGS", "NEWTON_STEPS", "OK_POS", "OK_ROT", "SAME_TOL", "SINGULAR_TOL",
            "_answers", "_newton"]
@@ -86,19 +86,19 @@ def _range(robot: Robot, q: Array) -> tuple[Array, Array]:
     return np.where(use, alt, v), np.all(inside | use, axis=-1)
 
 
-def _answers(robot: Robot, pl: Plan, T: Array, qc: Array, idx: Array, q_out: Array,
+def _answers(robot: Robot, size: float, T: Array, qc: Array, idx: Array, q_out: Array,
              w_out: NDArray[np.int64]) -> tuple[Array, NDArray[np.int64]]:
     """Finished candidates qc of targets idx into the answer arrays: the ones on target,
     deduplicated, ranged, sorted, with their warnings."""
     if idx.size == 0:
         return q_out, w_out
-    _e, dp, da = _error(robot, qc, T[idx], pl.size)
+    _e, dp, da = _error(robot, qc, T[idx], size)
     J = robot.jacobian(qc)
-    J[:, :3] /= pl.size
+    J[:, :3] /= size
     smin = np.linalg.svd(J, compute_uv=False)[:, -1]
     fine = np.isfinite(dp) & np.isfinite(da)
     on = fine & (dp <= OK_POS) & (da <= OK_ROT)
-    near = fine & (dp <= REACH_TOL) & (da <= REACH_TOL / pl.size)
+    near = fine & (dp <= REACH_TOL) & (da <= REACH_TOL / size)
     singular = smin < SINGULAR_TOL
     use = on | (near & singular)
     qc, idx, dp, singular = qc[use], idx[use], dp[use], singular[use] | ~on[use]

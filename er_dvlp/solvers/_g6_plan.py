@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 from ..errors import KinematicsError
 from ..robot import Robot
 
-__all__ = ["GEOM_TOL", "NUMBER", "Plan", "applies", "plan"]
+__all__ = ["GEOM_TOL", "NUMBER", "Plan", "applies", "plan", "poe"]
 
 #: The solver this plans for (its messages name it).
 NUMBER = 16
@@ -56,6 +56,21 @@ def plan(robot: Robot) -> Plan:
     return robot.cached("general6r-plan", lambda: _plan(robot))  # type: ignore[no-any-return]
 
 
+def poe(robot: Robot) -> tuple[Array, Array, Array, float]:
+    """The arm as a product of exponentials, read from its forward kinematics at q = 0:
+    axis directions w (6, 3) (turning with +q), a point on each axis p (6, 3) [mm], the
+    TIP at q = 0 M (4, 4) [mm] and the length scale size [mm]."""
+    q0 = np.zeros(robot.dofs)
+    M = robot.forward(q0)
+    J = robot.jacobian(q0)
+    w = J[3:].T.copy()
+    w /= np.linalg.norm(w, axis=1)[:, None]
+    # v_i = w_i x (o_tip - p_i)  ->  a point on axis i: o_tip + w_i x v_i
+    p = M[:3, 3] + np.cross(w, J[:3].T)
+    size = float(max(1.0, np.abs(p - p[0]).max() + np.linalg.norm(M[:3, 3] - p[0])))
+    return w, p, M, size
+
+
 def _refuse(robot: Robot, why: str) -> KinematicsError:
     exc = KinematicsError(
         f"{robot.name}: solver {NUMBER} does not apply ({why}); it needs six rotary axes, "
@@ -92,14 +107,7 @@ def _plan(robot: Robot) -> Plan:
         raise _refuse(robot, f"it has {robot.dofs} axes, not 6")
     if not np.all(robot.rotary):
         raise _refuse(robot, "not every axis is rotary")
-    q0 = np.zeros(6)
-    M = robot.forward(q0)
-    J = robot.jacobian(q0)
-    w = J[3:].T.copy()
-    w /= np.linalg.norm(w, axis=1)[:, None]
-    # v_i = w_i x (o_tip - p_i)  ->  a point on axis i: o_tip + w_i x v_i
-    p = M[:3, 3] + np.cross(w, J[:3].T)
-    size = float(max(1.0, np.abs(p - p[0]).max() + np.linalg.norm(M[:3, 3] - p[0])))
+    w, p, M, size = poe(robot)
     tol = GEOM_TOL * size
     gaps = []
     best: tuple[float, Plan] | None = None

@@ -1,41 +1,37 @@
-"""Built-in 16 - General 6R, all solutions: every configuration (up to 16) of a 6R arm
-with two consecutive axes that meet, by subproblems and a 1-D search.
+"""Built-in 16 - General 6R, all solutions: every configuration (up to 16) of any arm of
+six rotary axes, by subproblems and a 1-D search where two consecutive axes meet, by
+elimination everywhere else.
 
-The family: six rotary axes, two consecutive ones (k, k+1) meeting in one point O, and,
-among the three axes that follow k+1 round the closed loop (see below), two consecutive
-ones that meet or are parallel; no other condition on lengths, twists or offsets. The
-FANUC CRX and ABB GoFa CRB 15000 (axes 1 and 2 meet, 2 || 3, and more), the UR family and
-arms with a shoulder or elbow offset are in it. A robot outside it is refused with a
-KinematicsError saying which condition fails and by how much (:func:`applies`).
+The search's family (:mod:`._g6_plan`): two consecutive axes (k, k+1) meeting in one
+point O, and, among the three axes that follow k+1 round the closed loop, two consecutive
+ones that meet or are parallel (the FANUC CRX, the ABB GoFa, the UR family, arms with a
+shoulder or elbow offset). Every other 6R arm goes to the Raghavan-Roth / Manocha-Canny
+elimination of :mod:`._g6_elim` (a 24 x 24 eigenproblem per target). A robot that is
+not six rotary axes, or whose elimination fails in every arrangement of its loop, is
+refused with a KinematicsError saying why (:func:`applies`).
 
-The method (IK-Geo's subproblem decomposition, Elias and Wen 2022, written anew for this
+The search (IK-Geo's subproblem decomposition, Elias and Wen 2022, written anew for this
 package in numpy, batch-first), per target T:
 
-1. the arm as a product of exponentials from its forward kinematics at q = 0:
-   ``T = E1(q1) .. E6(q6) M``, ``Ei`` the turn about axis i (direction w_i, point p_i);
-2. the loop ``E1 .. E6 = G = T M^-1`` is opened just before the meeting pair (k, k+1):
-   ``Ek .. E6 E'1 .. E'(k-1) = G`` (the axes after the cut moved by ``G^-1``); call the
-   loop's axes 1..6 from here on, axes 1 and 2 meeting in O;
-3. ``E1 E2`` keeps O in place, so ``E3 E4 E5 E6 u = O`` with ``u = G^-1 O``: three
-   equations in four angles. The search angle (loop axis 6, or 3) is sampled on
-   :data:`SAMPLES` points of [-pi, pi); for each sample the other three follow in closed
-   form (a circle equation ``A cos + B sin = C`` for the axis that moves first, then the
-   two-axis subproblem of the meeting or parallel pair): four branches;
-4. what is left, ``R_H = E1 E2`` (a turn about O), must be a turn about axis 1 times one
-   about axis 2: ``w1 . R_H w2 = w1 . w2``. Its roots along each branch (sign changes,
-   refined by regula falsi, and folds where two branches end) are the solutions; q1 and
-   q2 follow by the one-axis subproblem;
-5. every candidate is finished by Newton on the full 6-D error of the robot's own
-   forward kinematics, deduplicated (1e-6 rad), and called OK only when its forward
-   kinematics meets the target to :data:`OK_POS` mm and :data:`OK_ROT` rad.
+1. the arm as a product of exponentials: ``T = E1(q1) .. E6(q6) M``;
+2. the loop ``E1 .. E6 = G = T M^-1`` is opened just before the meeting pair (k, k+1)
+   (the axes after the cut moved by ``G^-1``); axes 1 and 2 of the loop meet in O;
+3. ``E3 E4 E5 E6 u = O`` with ``u = G^-1 O``: the search angle (loop axis 6, or 3) is
+   sampled on :data:`SAMPLES` points; for each the other three follow in closed form (a
+   circle equation, then the two-axis subproblem of the meeting or parallel pair);
+4. ``R_H = E1 E2`` must be a turn about axis 1 times one about axis 2:
+   ``w1 . R_H w2 = w1 . w2``; its roots along each branch (sign changes, refined by
+   regula falsi, and folds) are the solutions; q1 and q2 by the one-axis subproblem;
+5. every candidate (of either method) is finished by Newton on the full 6-D error of
+   the robot's own forward kinematics, deduplicated (1e-6 rad), and called OK only when
+   its forward kinematics meets the target to :data:`OK_POS` mm and :data:`OK_ROT` rad.
 
 Warnings: Unreach > SWE Exceed > Singular > OK. An answer is Singular where two
-solutions merge: where the arm's Jacobian there (positions divided by the robot's size)
-has a smallest singular value below :data:`SINGULAR_TOL` (a double root of step 4); it is
-then on target to :data:`REACH_TOL` mm. Joint values lie in [-pi, pi), or on the +-360 deg
-alternative inside the travel range; an answer outside the range is SWE Exceed. The
-configurations are the solutions found, sorted by their joint values (q1 first); the
-slots after the last are Unreach (all zero joints). A target with none is Unreach in all.
+solutions merge (the scaled Jacobian's smallest singular value below
+:data:`SINGULAR_TOL`); it is then on target to REACH_TOL mm. Joint values lie in
+[-pi, pi), or on the +-360 deg alternative inside the travel range (else SWE Exceed).
+The solutions are sorted by their joint values (q1 first); the slots after the last are
+Unreach (zero joints). A target with none is Unreach in all.
 """
 
 from __future__ import annotations
@@ -49,6 +45,7 @@ from ..hookspecs import ALL_SOLUTIONS, SolverProfile, hookimpl
 from ..robot import Robot
 from ..warnings import Warn
 from ._common import single_and_batch, targets
+from ._g6_elim import applies, arrangement, candidates, method
 from ._g6_finish import (  # noqa: F401  (re-exported: the module's constants)
     CONFIGS,
     NEWTON_STEPS,
@@ -59,7 +56,7 @@ from ._g6_finish import (  # noqa: F401  (re-exported: the module's constants)
     _answers,
     _newton,
 )
-from ._g6_plan import (  # noqa: F401  (GEOM_TOL, Plan, applies, plan: re-exported)
+from ._g6_plan import (  # noqa: F401  (GEOM_TOL, Plan, plan: re-exported)
     GEOM_TOL,
     NUMBER,
     Plan,
@@ -71,7 +68,6 @@ from ._g6_plan import (  # noqa: F401  (GEOM_TOL, Plan, applies, plan: re-export
     _sp1,
     _trig,
     _turn,
-    applies,
     plan,
 )
 
@@ -360,11 +356,13 @@ def _candidates(pl: Plan, T: Array) -> tuple[Array, Array]:
     return q, idx
 
 
-def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
+def solve(robot: Robot, bTt: Array, _elim: bool = False
+          ) -> tuple[Array, NDArray[np.int64]]:
     """All solutions of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) -> ``q (N, 16, 6)``
     joint values [rad] and ``warnings (N, 16)`` (see the module). One target is a batch
-    of one; the answers of a target do not depend on the rest of the batch."""
-    pl = plan(robot)
+    of one; the answers of a target do not depend on the rest of the batch. ``_elim``
+    (private, for tests): the elimination even where the search applies."""
+    pl = arrangement(robot) if _elim else method(robot)
     T = targets(robot, bTt, NUMBER)
     n = T.shape[0]
     q_out = np.zeros((n, CONFIGS, 6))
@@ -372,18 +370,19 @@ def solve(robot: Robot, bTt: Array) -> tuple[Array, NDArray[np.int64]]:
     if n == 0:
         return q_out, w_out
     good = np.all(np.isfinite(T.reshape(n, 16)), axis=1)
-    qc, idx = _candidates(pl, np.where(good[:, None, None], T, np.eye(4)))
+    Tg = np.where(good[:, None, None], T, np.eye(4))
+    qc, idx = _candidates(pl, Tg) if isinstance(pl, Plan) else candidates(pl, Tg)
     keep = good[idx]
     qc, idx = qc[keep], idx[keep]
     qc = _newton(robot, qc, T[idx], pl.size)
-    q_out, w_out = _answers(robot, pl, T, qc, idx, q_out, w_out)
+    q_out, w_out = _answers(robot, pl.size, T, qc, idx, q_out, w_out)
     empty = good & np.all(w_out == int(Warn.UNREACH), axis=1)
     if empty.any():  # the search degenerated: Newton from fixed starts
         ti = np.repeat(np.nonzero(empty)[0], FALLBACK_STARTS)
         starts = np.random.default_rng(16).uniform(-np.pi, np.pi, (FALLBACK_STARTS, 6))
         qf = np.tile(starts, (int(empty.sum()), 1))
         qf = _newton(robot, qf, T[ti], pl.size, steps=4 * NEWTON_STEPS)
-        q_out, w_out = _answers(robot, pl, T, qf, ti, q_out, w_out)
+        q_out, w_out = _answers(robot, pl.size, T, qf, ti, q_out, w_out)
     return q_out, w_out
 
 
