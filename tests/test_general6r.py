@@ -236,7 +236,7 @@ def test_same_solution_sets_as_ik_geo_on_the_ur_family(make):
 def test_refusals_say_why():
     """The 1-D search's plan refuses a general arm (saying why); 16 takes it by
     elimination (tests/test_general6r_elim.py); 16 refuses what is not six rotary axes."""
-    with pytest.raises(KinematicsError, match="no two consecutive axes meet.*mm"):
+    with pytest.raises(KinematicsError, match=r"no two consecutive axes meet.*mm"):
         g6.plan(random_general(1))
     assert g6.applies(random_general(1)) is None
     assert "7 axes" in g6.applies(er.load_robot(DATA / "panda.urdf"))

@@ -48,6 +48,9 @@ GRID = 2.0 * np.pi * np.arange(3) / 3.0
 OFFSETS = (0.7138, -1.3297, 2.4163)
 #: A root x2 is taken when ``|Im x2| / (1 + |x2|^2)`` is below this (nearly real).
 IMAG_TOL = 0.05
+#: Sigma's null space is taken as 2-D where its second smallest singular value is below
+#: this share of its largest (two solutions sharing loop angle 2).
+NULL_TOL = 1e-6
 #: Poses per arrangement when one is chosen for a robot.
 TRIAL_POSES = 12
 #: An arrangement is usable when its candidates meet the trial poses this often.
@@ -236,7 +239,18 @@ def _solve(el: Elim, T: Array) -> tuple[Array, Array]:
     x2 = xs[ti, ri].real
     t2 = OFFSETS[0] + 2.0 * np.arctan(x2)
     Sig = S0[ti] + S1[ti] * x2[:, None, None] + S2[ti] * (x2 ** 2)[:, None, None]
-    m = np.linalg.svd(Sig)[2][:, -1]  # Sigma's null vector: x3^i x4^j at 3 i + j
+    _, sv, vh = np.linalg.svd(Sig)
+    # Sigma's null vector m = [x3^i x4^j] (at 3 i + j); where two solutions share x2
+    # (a structured arm) the null space is 2-D: m = N c with x3 N_hi c = N_lo c (the
+    # shift x3 between monomials), a 2 x 2 eigenproblem giving both
+    two = sv[:, -2] < NULL_TOL * sv[:, 0]
+    d = np.nonzero(two)[0]
+    Nn = np.swapaxes(vh[d, -2:], 1, 2)  # (D, 12, 2)
+    _, c = np.linalg.eig(np.linalg.pinv(Nn[:, :9]) @ Nn[:, 3:])
+    m2 = np.einsum("dik,dkj->dji", Nn, c.real)  # (D, 2, 12)
+    m = np.concatenate([vh[:, -1], m2[:, 0], m2[:, 1]])
+    ti = np.concatenate([ti, ti[d], ti[d]])
+    t2 = np.concatenate([t2, t2[d], t2[d]])
     lo, hi = m[:, :9], m[:, 3:]
     x3 = _dot(hi, lo) / np.maximum(_dot(lo, lo), 1e-300)
     up = m.reshape(-1, 4, 3)
