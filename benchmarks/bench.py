@@ -290,6 +290,7 @@ def bench_general6r() -> None:
         row(f"{r.name}: single host.inverse (all solutions)", f"{t1 * 1e3:.1f} ms")
         t14 = timed(lambda h=h, T=T: h.inverse(T[0], number=14), repeat=5, number=5)
         row(f"{r.name}: single host.inverse, 14 (one solution)", f"{t14 * 1e3:.2f} ms")
+    _general6r_elim()
     r = er.load_robot("ur5_dh")
     T = r.forward(samples(r, 1000, seed=2))
     t16 = timed(lambda: g6.solve(r, T), repeat=3)
@@ -330,6 +331,47 @@ def bench_general6r() -> None:
         tk = timed(run, repeat=1)
         row(f"CRX: ik-geo {kind}, ms a target", f"{tk / 100 * 1e3:.2f}", "",
             f"{exact} exact solutions in 100 targets")
+
+
+#: A fully general 6R arm (d, a, alpha) [mm, mm, deg]: docs/make_pictures.GENERAL_ARM.
+GENERAL_ARM = ((273.744, 379.450, -40.098), (153.982, 60.744, -98.875),
+               (-289.993, 301.962, -38.927), (228.567, 138.994, -113.960),
+               (66.894, 212.624, 45.167), (-157.020, 482.588, 94.234))
+
+
+def _general6r_elim() -> None:
+    """16's elimination: a fully general arm (per target, by the number of solutions,
+    single call), and the elimination forced on the CRX beside its 1-D search."""
+    from er_dvlp.solvers import general6r as g6
+
+    joints = [{"type": "R", "d": d, "a": a, "alpha": al} for d, a, al in GENERAL_ARM]
+    r = er.Robot.from_dict({"name": "general 6R", "kinematics": "dh", "joints": joints})
+    h = er.Host(r, entry_points=False)
+    n = 1000
+    T = r.forward(samples(r, n, seed=4))
+    t = timed(lambda: g6.solve(r, T), repeat=3)
+    _q, w = g6.solve(r, T)
+    count = (w != er.WARN_UNREACH).sum(axis=1)
+    row("general 6R (elimination): batch of 1000, ms a target", f"{t / n * 1e3:.3f}", "",
+        f"{count.mean():.1f} solutions a target on average")
+    big = r.forward(samples(r, 20 * n, seed=5))
+    _q, wb = g6.solve(r, big)
+    cb = (wb != er.WARN_UNREACH).sum(axis=1)
+    for k in sorted(set(cb.tolist())):
+        sel = big[cb == k][:1000]
+        if len(sel) < 20:
+            continue
+        tk = timed(lambda sel=sel: g6.solve(r, sel), repeat=3)
+        row(f"general 6R: targets with {k} solutions ({len(sel)}), ms a target",
+            f"{tk / len(sel) * 1e3:.3f}")
+    t1 = timed(lambda: h.inverse(T[0], number=16), repeat=5, number=5)
+    row("general 6R: single host.inverse (all solutions)", f"{t1 * 1e3:.2f} ms")
+    crx = er.load_robot(ROOT / "tests" / "data" / "fanuc_crx10ial.urdf")
+    T = crx.forward(samples(crx, n, seed=1))
+    te = timed(lambda: g6.solve(crx, T, _elim=True), repeat=3)
+    ts = timed(lambda: g6.solve(crx, T), repeat=3)
+    row("CRX: the elimination forced, batch of 1000, ms a target", f"{te / n * 1e3:.3f}",
+        "", f"the 1-D search {ts / n * 1e3:.2f}")
 
 
 _PEAK = """

@@ -44,6 +44,7 @@ def main() -> None:
     kuka_wrist(IMG / "tutorial_kuka_wrist.png")
     layers(IMG / "architecture_layers.png")
     general6r_search(IMG / "general6r_search.png")
+    general6r_elim(IMG / "general6r_elim.png")
     for p in sorted(IMG.glob("*.png")):
         print(p.relative_to(ROOT))
 
@@ -77,6 +78,50 @@ def general6r_search(path: Path) -> None:
     ax.set_title("Solver 16 on the CRX-10iA/L: one target, the residual of the 1-D search",
                  fontsize=10)
     ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+#: A fully general 6R arm (d, a, alpha) [mm, mm, deg] (tests' random_general(119), rounded)
+#: and a pose of it with 16 real solutions.
+GENERAL_ARM = ((273.744, 379.450, -40.098), (153.982, 60.744, -98.875),
+               (-289.993, 301.962, -38.927), (228.567, 138.994, -113.960),
+               (66.894, 212.624, 45.167), (-157.020, 482.588, 94.234))
+GENERAL_POSE = (0.23927, -2.37039, 1.11133, -1.61560, 1.13532, -1.21606)
+
+
+def general6r_elim(path: Path) -> None:
+    """docs/solvers.md, solver 16: the elimination on a fully general arm -- the smallest
+    singular value of Sigma(x2) (divided by its largest) over loop angle 2, and the
+    solutions' values of that angle, where it drops to zero."""
+    import matplotlib.pyplot as plt
+
+    from er_dvlp.solvers import _g6_elim as el
+    from er_dvlp.solvers import general6r as g6
+
+    joints = [{"type": "R", "d": d, "a": a, "alpha": al} for d, a, al in GENERAL_ARM]
+    robot = er.Robot.from_dict({"name": "general 6R", "kinematics": "dh",
+                                "joints": joints})
+    e = el.arrangement(robot)
+    T = robot.forward(np.array(GENERAL_POSE))[None]
+    S0, S1, S2, _, _ = el.sigma(*el.bilinear(*el._loop(e, T)[:3]))
+    t = np.linspace(-np.pi, np.pi, 4001)
+    x = np.tan((t - el.OFFSETS[0]) / 2)[:, None, None]
+    sv = np.linalg.svd(S0 + S1 * x + S2 * x * x, compute_uv=False)
+    q, w = g6.solve(robot, T)
+    axis = int(el._loop(e, T)[3][2])
+    roots = np.mod(e.sign * q[0][w[0] == er.WARN_OK][:, axis] + np.pi, 2 * np.pi) - np.pi
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    ax.semilogy(np.degrees(t), sv[:, -1] / sv[:, 0], lw=1.2, label="sigma_min / sigma_max")
+    ax.plot(np.degrees(roots), np.full(roots.shape, 1e-9), "k^", ms=6,
+            label=f"{len(roots)} solutions (their q{axis + 1})")
+    ax.set_ylim(1e-10, 1.0)
+    ax.set_xlabel(f"loop angle 2 = q{axis + 1} [deg]")
+    ax.set_ylabel("Sigma(x2): smallest / largest singular value")
+    ax.set_title("Solver 16's elimination on a general 6R arm: one target with 16 real "
+                 "solutions", fontsize=10)
+    ax.legend(fontsize=8, loc="upper center", ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

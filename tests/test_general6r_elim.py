@@ -260,3 +260,76 @@ def test_the_kit_passes(make):
     report = check_kinematics(make(), 16, entry_points=False, examples=10, sweep=300,
                               seed=2)
     assert report.passed, format_report(report)
+
+
+def test_singular_where_two_solutions_merge():
+    """Poses on the singular set of a general arm (det J = 0, found by bisection along
+    random lines in joint space): the original joints are among the answers, Singular,
+    on target, and the count is odd there (two roots merged into one)."""
+    robot = random_general(3)
+    size = _size(robot)
+    rng = np.random.default_rng(4)
+
+    def det(q):
+        J = robot.jacobian(q).copy()
+        J[..., :3, :] /= size
+        return np.linalg.det(J)
+
+    done = 0
+    for _ in range(24):
+        q0, d = rng.uniform(-np.pi, np.pi, 6), rng.normal(size=6)
+        s = np.linspace(0.0, 2.0, 201)
+        f = det(q0 + s[:, None] * (d / np.linalg.norm(d)))
+        ch = np.nonzero(np.sign(f[:-1]) != np.sign(f[1:]))[0]
+        if not ch.size:
+            continue
+        a, b = s[ch[0]], s[ch[0] + 1]
+        for _ in range(80):
+            m = 0.5 * (a + b)
+            same_side = np.sign(det(q0 + m * d / np.linalg.norm(d))) == np.sign(f[ch[0]])
+            a, b = (m, b) if same_side else (a, m)
+        qs = q0 + a * d / np.linalg.norm(d)
+        T = robot.forward(qs)
+        q, w = g6.solve(robot, T[None])
+        reached = w[0] != er.WARN_UNREACH
+        F = robot.forward(q[0][reached])
+        assert np.abs(F[:, :3, 3] - T[:3, 3]).max() < 1e-7
+        same = (_angle_diff(q[0], qs).max(axis=-1) < 1e-5) & reached
+        assert same.any() and (w[0][same] == er.WARN_SINGULAR).all()
+        assert reached.sum() % 2 == 1
+        done += 1
+    assert done >= 5
+
+
+#: (function, site index of the harness's operators in it) in solvers/_g6_elim.py: planted
+#: bugs the brute-force oracle proves wrong on a general arm, each losing solutions (the
+#: 1 / x roots taken as x, or 1 % off; the nearly-real filter turned round). Of the other
+#: mutants of the elimination's functions most are mended by Newton on the full error or
+#: make the elimination refuse the arm (no arrangement meets its trial poses): a survey
+#: of all 257 sites found 192 caught by the oracle, 189 of them by that refusal (slow in
+#: the kit: every target raises), so those are left out here.
+ELIM_MUTANTS = [("_roots", 7), ("_roots", 14), ("_solve", 45)]
+
+
+@pytest.mark.parametrize("fn,index", ELIM_MUTANTS, ids=[f"{m[0]}:{m[1]}" for m in ELIM_MUTANTS])
+def test_mutants_are_caught(fn, index, monkeypatch):
+    import importlib.util
+    import sys
+
+    from er_dvlp.testing import check_kinematics
+    from er_dvlp.testing._mutation import mutants, mutate, oracle
+
+    src = open(el.__file__, encoding="utf-8").read()
+    site = next(s for s in mutants(src, [fn]) if s.index == index)
+    name = "er_dvlp.solvers._g6_elim_mutant"
+    mod = importlib.util.module_from_spec(importlib.util.spec_from_loader(name, loader=None))
+    mod.__package__ = "er_dvlp.solvers"
+    monkeypatch.setitem(sys.modules, name, mod)
+    exec(compile(mutate(src, [fn], site), name, "exec"), mod.__dict__)
+    for attr in ("candidates", "method", "arrangement"):  # general6r's names of _g6_elim
+        monkeypatch.setattr(g6, attr, getattr(mod, attr))
+    wrong = oracle(er.Host(random_general(2), entry_points=False), 16, n=300)
+    report = check_kinematics(random_general(2), 16, entry_points=False, examples=10,
+                              sweep=300, stop_on_failure=True)
+    assert wrong, f"{site.name}: the oracle finds no defect"
+    assert not report.passed, f"{site.name}: the kit misses it"
