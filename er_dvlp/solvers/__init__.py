@@ -4,7 +4,7 @@
 |---|---|---|
 | 14 | :mod:`.numerical` | Numerical Inv.Kin + Data |
 | 15 | :mod:`.standard` | Standard RRR:RRR |
-| 16 | :mod:`.general6r` | General 6R, all solutions (two consecutive axes meet; up to 16) |
+| 16 | :mod:`.general6r` | General 6R, all solutions (any six rotary axes; up to 16) |
 | 17 | :mod:`.kuka_kr` | KUKA KR series (any ortho-parallel arm, spherical wrist) |
 | 18 | :mod:`.ur` | Universal Robots UR series (6R, axes 2-4 parallel, 5 and 6 meeting) |
 | 19 | :mod:`.scara` | Bosch TurboSCARA SR series (any RRTR SCARA) |
@@ -33,7 +33,7 @@ def _general6r(robot: object) -> None:
 
 
 # The automatic choice for a robot whose file names no solver (a URDF): the closed forms
-# in this order, then 16's search (every solution of a 6R arm with two axes meeting),
+# in this order, then 16 (every solution of any arm of six rotary axes),
 # else 14 (er_dvlp._auto; the formats consult it, never this package).
 for _c in (Candidate(kuka_kr.NUMBER, "OPW", 8, opw.geometry),
            Candidate(ur.NUMBER, "UR", 8, ur.geometry),
