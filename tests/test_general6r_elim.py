@@ -333,3 +333,21 @@ def test_mutants_are_caught(fn, index, monkeypatch):
                               sweep=300, stop_on_failure=True)
     assert wrong, f"{site.name}: the oracle finds no defect"
     assert not report.passed, f"{site.name}: the kit misses it"
+
+
+def test_every_arrangement_of_the_loop_works_on_a_general_arm():
+    """All twelve openings of the loop (six cuts, the chain either way) find the joints of
+    every trial pose on a general arm; on the CRX (axes 1-2 meeting, 2 || 3, ...) only
+    the cut before axis 6 does, and that is the one chosen."""
+    for robot in (random_general(0), random_general_mdh(0)):
+        w, p, M, size = el.poe(robot)
+        for sign in (1.0, -1.0):
+            for cut in range(6):
+                assert el._trial(robot, el.Elim(w, p, M, size, sign, cut, 0.0)) == 1.0
+    crx = _crx()
+    w, p, M, size = el.poe(crx)
+    works = [(sign, cut) for sign in (1.0, -1.0) for cut in range(6)
+             if el._trial(crx, el.Elim(w, p, M, size, sign, cut, 0.0)) > 0.5]
+    assert works == [(1.0, 5), (-1.0, 5)]
+    chosen = el.arrangement(crx)
+    assert (chosen.sign, chosen.cut, chosen.quality) == (1.0, 5, 1.0)

@@ -99,7 +99,7 @@ def _fit(values: Array) -> Array:
     return np.einsum("...gq,mg->...qm", values, _GRID_INV)
 
 
-def _loop(el: Elim, T: Array) -> tuple[Array, Array, Array]:
+def _loop(el: Elim, T: Array) -> tuple[Array, Array, Array, NDArray[np.int64]]:
     """The loop per target: axes W (N, 6, 3), points P (N, 6, 3) (size units) and G
     (N, 4, 4), and the chain's axis index of each loop position (6,)."""
     M = el.M.copy()
@@ -124,7 +124,7 @@ def _loop(el: Elim, T: Array) -> tuple[Array, Array, Array]:
             P[:, j] = np.einsum("nji,nj->ni", R, p - t)
         else:
             W[:, j], P[:, j] = w, p
-    return W, P, G, axis  # type: ignore[return-value]
+    return W, P, G, axis
 
 
 def _frame(W: Array, P: Array) -> tuple[Array, Array]:
