@@ -368,10 +368,12 @@ def _general6r_elim() -> None:
     row("general 6R: single host.inverse (all solutions)", f"{t1 * 1e3:.2f} ms")
     crx = er.load_robot(ROOT / "tests" / "data" / "fanuc_crx10ial.urdf")
     T = crx.forward(samples(crx, n, seed=1))
-    te = timed(lambda: g6.solve(crx, T, _elim=True), repeat=3)
-    ts = timed(lambda: g6.solve(crx, T), repeat=3)
-    row("CRX: the elimination forced, batch of 1000, ms a target", f"{te / n * 1e3:.3f}",
-        "", f"the 1-D search {ts / n * 1e3:.2f}")
+    te = timed(lambda: g6.solve(crx, T, _only="elim"), repeat=3)
+    ts = timed(lambda: g6.solve(crx, T, _only="search"), repeat=3)
+    tb = timed(lambda: g6.solve(crx, T), repeat=3)
+    row("CRX: the elimination alone, batch of 1000, ms a target", f"{te / n * 1e3:.3f}",
+        "", f"the 1-D search alone {ts / n * 1e3:.2f}, both (16's default) "
+        f"{tb / n * 1e3:.2f}")
 
 
 _PEAK = """

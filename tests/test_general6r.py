@@ -147,6 +147,28 @@ def test_the_ur5_gets_the_same_8_as_18():
         assert (d.min(axis=1) < 1e-6).all() and (d.min(axis=0) < 1e-6).all()
 
 
+#: A UR5 pose (the 3214th of the 10,000-pose run of the test above) whose 1-D search
+#: steps over two of its 8 solutions (6 found); the elimination, which 16 runs beside
+#: the search, finds all 8.
+UR5_CLOSE_ROOTS = [0.89225098162217, -0.17272043712429008, 3.0291559172997546,
+                   2.564694954514308, -2.125766442205446, 2.477601046447006]
+
+
+def test_what_the_search_misses_the_elimination_beside_it_finds():
+    from er_dvlp.solvers import ur
+
+    robot = er.load_robot("ur5_dh")
+    T = robot.forward(np.array([UR5_CLOSE_ROOTS]))
+    _, ws = g6.solve(robot, T, _only="search")
+    assert (ws == er.WARN_OK).sum() == 6  # the search alone: two missed
+    q16, w16 = g6.solve(robot, T)
+    q18, w18 = ur.solve(robot, T)
+    a, b = q16[0][w16[0] == er.WARN_OK], q18[0][w18[0] == er.WARN_OK]
+    assert len(a) == len(b) == 8
+    d = _angle_diff(a[:, None], b[None]).max(axis=-1)
+    assert (d.min(axis=1) < 1e-9).all() and (d.min(axis=0) < 1e-9).all()
+
+
 def test_an_opw_arm_gets_the_same_8_as_17():
     from er_dvlp.solvers import opw
 
@@ -338,14 +360,20 @@ MUTANTS = [("_inner", 0), ("_inner", 15), ("_inner", 38), ("_inner", 50), ("_roo
 
 @pytest.mark.parametrize("fn,index", MUTANTS, ids=[f"{m[0]}:{m[1]}" for m in MUTANTS])
 def test_mutants_are_caught(fn, index, monkeypatch):
-    """Planted bugs in 16 (the harness's operators on its own source): the brute-force
-    oracle proves each wrong, and the kit fails it."""
+    """Planted bugs in 16's search (the harness's operators on its own source), with the
+    search alone (the elimination 16 runs beside it finds what they lose): the
+    brute-force oracle proves each wrong, and the kit fails it."""
     from er_dvlp.testing import check_kinematics
     from er_dvlp.testing._mutation import mutants, mutate, oracle
 
     src = open(g6.__file__, encoding="utf-8").read()
     site = next(s for s in mutants(src, [fn]) if s.index == index)
-    _mutant_module(mutate(src, [fn], site), monkeypatch)
+    mod = _mutant_module(mutate(src, [fn], site), monkeypatch)
+
+    def no_elimination(robot):
+        raise KinematicsError("the search alone")
+
+    monkeypatch.setattr(mod, "arrangement", no_elimination)
     robot = DATA / "abb_crb15000_5_95.urdf"
     h = er.Host(robot, entry_points=False)
     wrong = oracle(h, 16, n=300)

@@ -178,8 +178,8 @@ def test_the_elimination_and_the_search_give_the_same_sets(make):
     assert isinstance(g6.method(robot), g6.Plan)
     Q = np.random.default_rng(8).uniform(-np.pi, np.pi, (N_POSES // 2, 6))
     T = robot.forward(Q)
-    qs, ws = g6.solve(robot, T)
-    qe, we = g6.solve(robot, T, _elim=True)
+    qs, ws = g6.solve(robot, T, _only="search")
+    qe, we = g6.solve(robot, T, _only="elim")
     same = []
     for i in np.nonzero(_regular(robot, Q, 1e-2))[0]:
         a = qs[i][ws[i] != er.WARN_UNREACH]  # OK, Singular, SWE Exceed (travel)

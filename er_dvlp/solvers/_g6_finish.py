@@ -87,9 +87,13 @@ def _range(robot: Robot, q: Array) -> tuple[Array, Array]:
 
 
 def _answers(robot: Robot, size: float, T: Array, qc: Array, idx: Array, q_out: Array,
-             w_out: NDArray[np.int64]) -> tuple[Array, NDArray[np.int64]]:
+             w_out: NDArray[np.int64], rank: NDArray[np.int64] | None = None
+             ) -> tuple[Array, NDArray[np.int64]]:
     """Finished candidates qc of targets idx into the answer arrays: the ones on target,
-    deduplicated, ranged, sorted, with their warnings."""
+    deduplicated, ranged, sorted, with their warnings. Where a target has more than
+    :data:`CONFIGS` distinct ones (a continuum), the lower ``rank`` (the method that
+    gave the candidate; default all 0) goes first, then the closer to the target."""
+    rank = np.zeros(idx.size, dtype=np.int64) if rank is None else rank
     if idx.size == 0:
         return q_out, w_out
     _e, dp, da = _error(robot, qc, T[idx], size)
@@ -105,8 +109,8 @@ def _answers(robot: Robot, size: float, T: Array, qc: Array, idx: Array, q_out: 
     if idx.size == 0:
         return q_out, w_out
     qv, inside = _range(robot, qc)
-    # per target: unique answers (the closest to its target first), sorted by joints
-    order = np.lexsort((dp, idx))
+    # per target: unique answers (lower rank, then closer to the target first), sorted
+    order = np.lexsort((dp, rank[use], idx))
     starts = np.searchsorted(idx[order], np.unique(idx))
     ends = np.append(starts[1:], order.size)
     for a, b in zip(starts, ends, strict=True):

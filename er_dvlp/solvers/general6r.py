@@ -11,20 +11,13 @@ not six rotary axes, or whose elimination fails in every arrangement of its loop
 refused with a KinematicsError saying why (:func:`applies`).
 
 The search (IK-Geo's subproblem decomposition, Elias and Wen 2022, written anew for this
-package in numpy, batch-first), per target T:
-
-1. the arm as a product of exponentials: ``T = E1(q1) .. E6(q6) M``;
-2. the loop ``E1 .. E6 = G = T M^-1`` is opened just before the meeting pair (k, k+1)
-   (the axes after the cut moved by ``G^-1``); axes 1 and 2 of the loop meet in O;
-3. ``E3 E4 E5 E6 u = O`` with ``u = G^-1 O``: the search angle (loop axis 6, or 3) is
-   sampled on :data:`SAMPLES` points; for each the other three follow in closed form (a
-   circle equation, then the two-axis subproblem of the meeting or parallel pair);
-4. ``R_H = E1 E2`` must be a turn about axis 1 times one about axis 2:
-   ``w1 . R_H w2 = w1 . w2``; its roots along each branch (sign changes, refined by
-   regula falsi, and folds) are the solutions; q1 and q2 by the one-axis subproblem;
-5. every candidate (of either method) is finished by Newton on the full 6-D error of
-   the robot's own forward kinematics, deduplicated (1e-6 rad), and called OK only when
-   its forward kinematics meets the target to :data:`OK_POS` mm and :data:`OK_ROT` rad.
+package in numpy, batch-first; docs/solvers.md gives it step by step): the loop
+``E1 .. E6 = T M^-1`` opened before the meeting pair, one angle sampled on
+:data:`SAMPLES` points, the next three in closed form, and the roots of what is left
+(``w1 . R_H w2 = w1 . w2``) along each branch. Where it applies the elimination runs
+too. Every candidate is finished by Newton on the full 6-D error of the robot's own
+forward kinematics, deduplicated (1e-6 rad), and called OK only when its forward
+kinematics meets the target to :data:`OK_POS` mm and :data:`OK_ROT` rad.
 
 Warnings: Unreach > SWE Exceed > Singular > OK. An answer is Singular where two
 solutions merge (the scaled Jacobian's smallest singular value below
@@ -36,16 +29,18 @@ Unreach (zero joints). A target with none is Unreach in all.
 
 from __future__ import annotations
 
+import contextlib
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ..errors import KinematicsError
 from ..hookspecs import ALL_SOLUTIONS, SolverProfile, hookimpl
 from ..robot import Robot
 from ..warnings import Warn
 from ._common import single_and_batch, targets
-from ._g6_elim import applies, arrangement, candidates, method
+from ._g6_elim import Elim, applies, arrangement, candidates, method
 from ._g6_finish import (  # noqa: F401  (re-exported: the module's constants)
     CONFIGS,
     NEWTON_STEPS,
@@ -71,17 +66,8 @@ from ._g6_plan import (  # noqa: F401  (GEOM_TOL, Plan, plan: re-exported)
     plan,
 )
 
-__all__ = [
-    "CONFIGS",
-    "CONFIG_LABELS",
-    "NAME",
-    "NUMBER",
-    "PROFILE",
-    "Plan",
-    "applies",
-    "plan",
-    "solve",
-]
+__all__ = ["CONFIGS", "CONFIG_LABELS", "NAME", "NUMBER", "PROFILE", "Plan", "applies", "plan",
+           "solve"]
 
 NAME = "General 6R, all solutions"
 CONFIG_LABELS = tuple(f"solution {i + 1}" for i in range(CONFIGS))
@@ -356,13 +342,23 @@ def _candidates(pl: Plan, T: Array) -> tuple[Array, Array]:
     return q, idx
 
 
-def solve(robot: Robot, bTt: Array, _elim: bool = False
+def solve(robot: Robot, bTt: Array, _only: str | None = None
           ) -> tuple[Array, NDArray[np.int64]]:
     """All solutions of N targets: ``bTt (N, 4, 4)`` (base -> TIP, mm) -> ``q (N, 16, 6)``
     joint values [rad] and ``warnings (N, 16)`` (see the module). One target is a batch
-    of one; the answers of a target do not depend on the rest of the batch. ``_elim``
-    (private, for tests): the elimination even where the search applies."""
-    pl = arrangement(robot) if _elim else method(robot)
+    of one; the answers of a target do not depend on the rest of the batch.
+
+    Where the search applies the elimination runs too (where usable), and Newton
+    finishes the candidates of both: what one misses (the search's samples stepped over
+    2 of 8 on one UR5 pose in 10,000) the other finds. ``_only`` (private): ``"search"``
+    or ``"elim"``, one method alone."""
+    first = arrangement(robot) if _only == "elim" else (
+        plan(robot) if _only == "search" else method(robot))
+    methods: list[Plan | Elim] = [first]
+    if isinstance(first, Plan) and _only is None:
+        with contextlib.suppress(KinematicsError):  # else the search alone
+            methods.append(arrangement(robot))
+    size = methods[0].size
     T = targets(robot, bTt, NUMBER)
     n = T.shape[0]
     q_out = np.zeros((n, CONFIGS, 6))
@@ -371,19 +367,26 @@ def solve(robot: Robot, bTt: Array, _elim: bool = False
         return q_out, w_out
     good = np.all(np.isfinite(T.reshape(n, 16)), axis=1)
     Tg = np.where(good[:, None, None], T, np.eye(4))
-    qc, idx = _candidates(pl, Tg) if isinstance(pl, Plan) else candidates(pl, Tg)
-    keep = good[idx]
-    qc, idx = qc[keep], idx[keep]
-    qc = _newton(robot, qc, T[idx], pl.size)
-    q_out, w_out = _answers(robot, pl.size, T, qc, idx, q_out, w_out)
-    empty = good & np.all(w_out == int(Warn.UNREACH), axis=1)
-    if empty.any():  # the search degenerated: Newton from fixed starts
+    found = [_candidates(m, Tg) if isinstance(m, Plan) else candidates(m, Tg)
+             for m in methods]
+    qc, idx, rank = [], [], []
+    for k, (q, i) in enumerate(found):
+        keep = good[i]
+        qc.append(_newton(robot, q[keep], T[i[keep]], size))
+        idx.append(i[keep])
+        rank.append(np.full(int(keep.sum()), 2 * k))
+    # the first method found nothing (it degenerated): Newton from fixed starts, ranked 1
+    w1 = _answers(robot, size, T, qc[0], idx[0], q_out.copy(), w_out.copy())[1]
+    empty = good & np.all(w1 == int(Warn.UNREACH), axis=1)
+    if empty.any():
         ti = np.repeat(np.nonzero(empty)[0], FALLBACK_STARTS)
         starts = np.random.default_rng(16).uniform(-np.pi, np.pi, (FALLBACK_STARTS, 6))
-        qf = np.tile(starts, (int(empty.sum()), 1))
-        qf = _newton(robot, qf, T[ti], pl.size, steps=4 * NEWTON_STEPS)
-        q_out, w_out = _answers(robot, pl.size, T, qf, ti, q_out, w_out)
-    return q_out, w_out
+        qc.append(_newton(robot, np.tile(starts, (int(empty.sum()), 1)), T[ti], size,
+                          steps=4 * NEWTON_STEPS))
+        idx.append(ti)
+        rank.append(np.ones(ti.size, dtype=np.int64))
+    return _answers(robot, size, T, np.concatenate(qc), np.concatenate(idx), q_out, w_out,
+                    np.concatenate(rank))
 
 
 inverse, inverse_batch = single_and_batch(solve)
