@@ -638,6 +638,7 @@ def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
     Q = samples(hdh.robot, 1_000_000)
     m = 2000
     T14 = hdh.robot.forward(samples(hdh.robot, m, seed=1))
+    T14k = hdh.robot.forward(samples(hdh.robot, 10 * m, seed=1))  # a long batch
     opt = nm.NumericalOptions.from_robot(hdh.robot)
     K, P = opw.kernel_of(h17.robot)
     qk, wk = np.empty((n, 8, 6)), np.empty((n, 8), dtype=np.int64)
@@ -655,6 +656,8 @@ def _thread_workloads() -> list[tuple[str, int, str, Callable[[], object]]]:
         ("FK Robot.forward, KR 125/2", len(Q), "poses", lambda: hdh.robot.forward(Q)),
         ("14 numerical.solve, KR 125/2", m, "targets",
          lambda: nm.solve(hdh.robot, T14, np.zeros(6), opt)),
+        ("14 numerical.solve, KR 125/2, 20,000 targets", 10 * m, "targets",
+         lambda: nm.solve(hdh.robot, T14k, np.zeros(6), opt)),
         (f"reach compute_map local, 17, {grid.size} voxels x {len(ori)}", pairs, "pairs",
          lambda: reach.compute_map(h17.robot, grid, ori, number=17)),
     ]
