@@ -19,8 +19,8 @@ import numba
 import numpy as np
 from numba import float64, int64, types
 
-__all__ = ["CHECK_SIG", "GIMBAL_EPS", "RANGE_EPS", "RANGE_SIG", "SOLVER_SIG", "Vec", "_cross",
-           "_dot", "_rot", "_v", "atan2", "range1", "rank", "sssa_cs", "wrap1"]
+__all__ = ["BLOCK_SIG", "CHECK_SIG", "GIMBAL_EPS", "RANGE_EPS", "RANGE_SIG", "SOLVER_SIG", "Vec",
+           "_cross", "_dot", "_rot", "_v", "atan2", "range1", "rank", "sssa_cs", "wrap1"]
 
 #: Signature of a solver kernel: targets (n, 4, 4) in any layout, read-only or not, the
 #: read-only parameter array, and the arrays it writes: joint values (n, configs, dofs),
@@ -33,6 +33,11 @@ SOLVER_SIG = types.void(
 #: runs them on several threads at once, each on its own chunk of the batch).
 RANGE_SIG = int64(*SOLVER_SIG.args, int64, int64)
 CHECK_SIG = int64(SOLVER_SIG.args[0], float64, *SOLVER_SIG.args[1:], int64, int64)
+#: Signature of a kernel's ``_block(T, P, d, i0, i1, q, w)``, which its three entry points
+#: share: given, it is compiled once (without it numba compiled one copy per entry point,
+#: for the literal 0s some of them pass: ~4 s each for 17).
+BLOCK_SIG = types.void(SOLVER_SIG.args[0], SOLVER_SIG.args[1], int64, int64, int64,
+                       *SOLVER_SIG.args[2:])
 
 #: The values of er_dvlp.frames (kept here so that kernels never import numpy helpers).
 GIMBAL_EPS = 1e-12

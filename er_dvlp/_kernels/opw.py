@@ -19,6 +19,7 @@ import numba
 import numpy as np
 
 from ._scalar import (
+    BLOCK_SIG,
     CHECK_SIG,
     GIMBAL_EPS,
     RANGE_EPS,
@@ -80,14 +81,6 @@ DOFS = 6
 #: Targets per chunk of a threaded batch (er_dvlp._kernels._parallel).
 GRAIN = 4096
 
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
-           w: np.ndarray) -> None:
-    """The 8 configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""
-    for i in range(i0, i1):
-        _one(T, P, i - d, i, q, w)
 
 
 # 3 x 3 matrices as 9-tuples, row-major: they stay in registers
@@ -334,6 +327,14 @@ def _put(P: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int, a0: float,
     q[i, k, 4] = j4
     q[i, k, 5] = j5
     w[i, k] = rank(unreach, arm_inside & ok3 & ok4 & ok5, singular)
+
+
+@numba.njit(BLOCK_SIG, cache=True, error_model="numpy")
+def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
+           w: np.ndarray) -> None:
+    """The 8 configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""
+    for i in range(i0, i1):
+        _one(T, P, i - d, i, q, w)
 
 
 @numba.njit(SOLVER_SIG, cache=True, nogil=True)

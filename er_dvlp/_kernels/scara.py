@@ -17,7 +17,17 @@ import math
 import numba
 import numpy as np
 
-from ._scalar import CHECK_SIG, RANGE_SIG, SOLVER_SIG, atan2, range1, rank, sssa_cs, wrap1
+from ._scalar import (
+    BLOCK_SIG,
+    CHECK_SIG,
+    RANGE_SIG,
+    SOLVER_SIG,
+    atan2,
+    range1,
+    rank,
+    sssa_cs,
+    wrap1,
+)
 from .host import CHUNK, check_chunk
 
 __all__ = ["CONFIGS", "DOFS", "GRAIN", "NP", "check_solve", "solve", "solve_range"]
@@ -52,7 +62,7 @@ GRAIN = 4096
 
 
 
-@numba.njit(cache=True)
+@numba.njit(BLOCK_SIG, cache=True)
 def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
            w: np.ndarray) -> None:
     """Both configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""

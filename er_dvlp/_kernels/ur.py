@@ -22,6 +22,7 @@ import numba
 import numpy as np
 
 from ._scalar import (
+    BLOCK_SIG,
     CHECK_SIG,
     GIMBAL_EPS,
     RANGE_SIG,
@@ -146,14 +147,6 @@ def _theta_at(pa: float, pb: float, ta: float, tb: float, rho2: float, near: flo
     if abs(wrap1(t1 - near)) <= abs(wrap1(t2 - near)):
         return t1, c1, s1
     return t2, c2, s2
-
-
-@numba.njit(cache=True, error_model="numpy")
-def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
-           w: np.ndarray) -> None:
-    """The 8 configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""
-    for i in range(i0, i1):
-        _one(T, P, i - d, i, q, w)
 
 
 @numba.njit(cache=True, error_model="numpy")
@@ -354,6 +347,14 @@ def _put(P: np.ndarray, q: np.ndarray, w: np.ndarray, i: int, k: int, v0: float,
         q[i, k, j] = x
         inside &= ok
     w[i, k] = rank(unreach, inside, singular)
+
+
+@numba.njit(BLOCK_SIG, cache=True, error_model="numpy")
+def _block(T: np.ndarray, P: np.ndarray, d: int, i0: int, i1: int, q: np.ndarray,
+           w: np.ndarray) -> None:
+    """The 8 configurations of targets i0..i1-1 into q, w (target i read from T[i - d])."""
+    for i in range(i0, i1):
+        _one(T, P, i - d, i, q, w)
 
 
 @numba.njit(SOLVER_SIG, cache=True, nogil=True)
