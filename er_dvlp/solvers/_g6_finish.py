@@ -14,7 +14,7 @@ from ._common import REACH_TOL
 from ._g6_plan import _dangle
 
 __all__ = ["CONFIGS", "NEWTON_STEPS", "OK_POS", "OK_ROT", "SAME_TOL", "SINGULAR_TOL",
-           "_answers", "_newton"]
+           "_answers", "_judge", "_newton"]
 
 Array = NDArray[np.float64]
 
@@ -86,16 +86,12 @@ def _range(robot: Robot, q: Array) -> tuple[Array, Array]:
     return np.where(use, alt, v), np.all(inside | use, axis=-1)
 
 
-def _answers(robot: Robot, size: float, T: Array, qc: Array, idx: Array, q_out: Array,
-             w_out: NDArray[np.int64], rank: NDArray[np.int64] | None = None
-             ) -> tuple[Array, NDArray[np.int64]]:
-    """Finished candidates qc of targets idx into the answer arrays: the ones on target,
-    deduplicated, ranged, sorted, with their warnings. Where a target has more than
-    :data:`CONFIGS` distinct ones (a continuum), the lower ``rank`` (the method that
-    gave the candidate; default all 0) goes first, then the closer to the target."""
-    rank = np.zeros(idx.size, dtype=np.int64) if rank is None else rank
+def _judge(robot: Robot, size: float, T: Array, qc: Array, idx: Array
+           ) -> tuple[NDArray[np.bool_], Array, NDArray[np.bool_]]:
+    """Which finished candidates qc of targets idx are answers: on target (OK), or near
+    it where two merge (Singular): (use, |position error| [mm], singular), each (M,)."""
     if idx.size == 0:
-        return q_out, w_out
+        return np.zeros(0, dtype=bool), np.zeros(0), np.zeros(0, dtype=bool)
     _e, dp, da = _error(robot, qc, T[idx], size)
     J = robot.jacobian(qc)
     J[:, :3] /= size
@@ -104,13 +100,28 @@ def _answers(robot: Robot, size: float, T: Array, qc: Array, idx: Array, q_out: 
     on = fine & (dp <= OK_POS) & (da <= OK_ROT)
     near = fine & (dp <= REACH_TOL) & (da <= REACH_TOL / size)
     singular = smin < SINGULAR_TOL
-    use = on | (near & singular)
-    qc, idx, dp, singular = qc[use], idx[use], dp[use], singular[use] | ~on[use]
+    return on | (near & singular), dp, singular | ~on
+
+
+def _answers(robot: Robot, size: float, T: Array, qc: Array, idx: Array, q_out: Array,
+             w_out: NDArray[np.int64], rank: NDArray[np.int64] | None = None,
+             judged: tuple[NDArray[np.bool_], Array, NDArray[np.bool_]] | None = None
+             ) -> tuple[Array, NDArray[np.int64]]:
+    """Finished candidates qc of targets idx into the answer arrays: the ones on target,
+    deduplicated, ranged, sorted, with their warnings. Where a target has more than
+    :data:`CONFIGS` distinct ones (a continuum), the lower ``rank`` (the method that
+    gave the candidate; default all 0) goes first, then the closer to the target.
+    ``judged``: :func:`_judge` of these candidates, where the caller has it already."""
+    rank = np.zeros(idx.size, dtype=np.int64) if rank is None else rank
+    if idx.size == 0:
+        return q_out, w_out
+    use, dp, singular = _judge(robot, size, T, qc, idx) if judged is None else judged
+    qc, idx, dp, singular, rank = qc[use], idx[use], dp[use], singular[use], rank[use]
     if idx.size == 0:
         return q_out, w_out
     qv, inside = _range(robot, qc)
     # per target: unique answers (lower rank, then closer to the target first), sorted
-    order = np.lexsort((dp, rank[use], idx))
+    order = np.lexsort((dp, rank, idx))
     starts = np.searchsorted(idx[order], np.unique(idx))
     ends = np.append(starts[1:], order.size)
     for a, b in zip(starts, ends, strict=True):

@@ -49,6 +49,7 @@ from ._g6_finish import (  # noqa: F401  (re-exported: the module's constants)
     SAME_TOL,
     SINGULAR_TOL,
     _answers,
+    _judge,
     _newton,
 )
 from ._g6_plan import (  # noqa: F401  (GEOM_TOL, Plan, plan: re-exported)
@@ -369,15 +370,14 @@ def solve(robot: Robot, bTt: Array, _only: str | None = None
     Tg = np.where(good[:, None, None], T, np.eye(4))
     found = [_candidates(m, Tg) if isinstance(m, Plan) else candidates(m, Tg)
              for m in methods]
-    qc, idx, rank = [], [], []
-    for k, (q, i) in enumerate(found):
-        keep = good[i]
-        qc.append(_newton(robot, q[keep], T[i[keep]], size))
-        idx.append(i[keep])
-        rank.append(np.full(int(keep.sum()), 2 * k))
+    keep = [good[i] for _, i in found]
+    qc = [_newton(robot, q[k], T[i[k]], size) for (q, i), k in zip(found, keep, strict=True)]
+    idx = [i[k] for (_, i), k in zip(found, keep, strict=True)]
+    rank = [np.full(i.size, 2 * k) for k, i in enumerate(idx)]
+    judged = [_judge(robot, size, T, q, i) for q, i in zip(qc, idx, strict=True)]
     # the first method found nothing (it degenerated): Newton from fixed starts, ranked 1
-    w1 = _answers(robot, size, T, qc[0], idx[0], q_out.copy(), w_out.copy())[1]
-    empty = good & np.all(w1 == int(Warn.UNREACH), axis=1)
+    empty = good.copy()
+    empty[idx[0][judged[0][0]]] = False
     if empty.any():
         ti = np.repeat(np.nonzero(empty)[0], FALLBACK_STARTS)
         starts = np.random.default_rng(16).uniform(-np.pi, np.pi, (FALLBACK_STARTS, 6))
@@ -385,8 +385,10 @@ def solve(robot: Robot, bTt: Array, _only: str | None = None
                           steps=4 * NEWTON_STEPS))
         idx.append(ti)
         rank.append(np.ones(ti.size, dtype=np.int64))
+        judged.append(_judge(robot, size, T, qc[-1], ti))
     return _answers(robot, size, T, np.concatenate(qc), np.concatenate(idx), q_out, w_out,
-                    np.concatenate(rank))
+                    np.concatenate(rank),
+                    tuple(np.concatenate(part) for part in zip(*judged, strict=True)))
 
 
 inverse, inverse_batch = single_and_batch(solve)
