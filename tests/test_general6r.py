@@ -188,10 +188,10 @@ def test_an_opw_arm_gets_the_same_8_as_17():
 
 def _many_starts(robot, T, starts=300, seed=0):
     """Every distinct solution a damped Newton finds from ``starts`` random joint
-    vectors (independent of 16's search): (k, 6)."""
-    pl = g6.plan(robot)
+    vectors (independent of both of 16's methods): (k, 6)."""
     q0 = np.random.default_rng(seed).uniform(-np.pi, np.pi, (starts, 6))
-    q = g6._newton(robot, q0, np.repeat(T[None], starts, 0), pl.size, steps=60)
+    q = g6._newton(robot, q0, np.repeat(T[None], starts, 0), g6.method(robot).size,
+                   steps=60)
     F = robot.forward(q)
     on = (np.linalg.norm(F[:, :3, 3] - T[:3, 3], axis=1) < 1e-9) & \
         (np.abs(F[:, :3, :3] - T[:3, :3]).max(axis=(1, 2)) < 1e-12)

@@ -14,7 +14,14 @@ import os
 import numpy as np
 import pytest
 from conftest import ROOT
-from test_general6r import _angle_diff, _crx, _gofa, random_general, random_structured
+from test_general6r import (
+    _angle_diff,
+    _crx,
+    _gofa,
+    _many_starts,
+    random_general,
+    random_structured,
+)
 
 import er_dvlp as er
 from er_dvlp.errors import KinematicsError
@@ -137,20 +144,6 @@ def test_round_trip_random_general_mdh_arms(seed):
     robot = random_general_mdh(seed)
     _general(robot)
     _check_round_trip(robot, N_POSES, 10 + seed)
-
-
-def _many_starts(robot, T, starts=300, seed=0):
-    """Every distinct solution damped Newton finds from ``starts`` random joint vectors."""
-    q0 = np.random.default_rng(seed).uniform(-np.pi, np.pi, (starts, 6))
-    q = g6._newton(robot, q0, np.repeat(T[None], starts, 0), _size(robot), steps=60)
-    F = robot.forward(q)
-    on = (np.linalg.norm(F[:, :3, 3] - T[:3, 3], axis=1) < 1e-9) & \
-        (np.abs(F[:, :3, :3] - T[:3, :3]).max(axis=(1, 2)) < 1e-12)
-    out: list[np.ndarray] = []
-    for x in q[on]:
-        if all(_angle_diff(x, y).max() > 1e-6 for y in out):
-            out.append(x)
-    return np.array(out).reshape(-1, 6)
 
 
 @pytest.mark.parametrize("make", [lambda: random_general(5), lambda: random_general_mdh(3)],
