@@ -12,7 +12,6 @@ against the SIMD limit", records the figures.
 
 from __future__ import annotations
 
-import math
 import os
 import re
 import time
@@ -20,6 +19,7 @@ from pathlib import Path
 
 import numba
 import numpy as np
+from opw_lanes import _atan2 as lane_atan2  # this folder is on sys.path
 
 import er_dvlp as er
 from er_dvlp._kernels import _scalar
@@ -27,7 +27,6 @@ from er_dvlp.solvers import opw
 
 PACKED = re.compile(r"\s(v\w+pd)\s.*%[yz]mm")
 SCALAR = re.compile(r"\sv\w+sd\s")
-G = _scalar._G
 
 
 def counts(asm: str) -> tuple[int, int]:
@@ -45,27 +44,7 @@ def loop_kernel_atan2(y, x, out):
 @numba.njit(fastmath=True, error_model="numpy")
 def loop_lanes_atan2(y, x, out):
     for i in range(y.shape[0]):
-        ax = abs(x[i])
-        ay = abs(y[i])
-        swap = ay > ax
-        num = ax if swap else ay
-        den = ay if swap else ax
-        mid = num > 0.41421356237309503 * den
-        nn = num - den if mid else num
-        dd = num + den if mid else den
-        dd = dd if dd > 0.0 else 1.0
-        u = nn / dd
-        s = u * u
-        s2 = s * s
-        s4 = s2 * s2
-        q0 = (G[0] + G[1] * s) + (G[2] + G[3] * s) * s2
-        q1 = (G[4] + G[5] * s) + (G[6] + G[7] * s) * s2
-        q2 = (G[8] + G[9] * s) + G[10] * s2
-        r = u + u * (s * (q0 + (q1 + q2 * s4) * s4))
-        r = r + (0.7853981633974483 if mid else 0.0)
-        r = 1.5707963267948966 - r if swap else r
-        r = math.pi - r if x[i] < 0.0 else r
-        out[i] = math.copysign(r, y[i])
+        out[i] = lane_atan2(y[i], x[i])  # opw_lanes' branch-free atan2, inlined
 
 
 def main() -> None:
