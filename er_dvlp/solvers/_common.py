@@ -15,7 +15,8 @@ from ..context import current
 from ..errors import KinematicsError
 from ..robot import Robot
 
-__all__ = ["REACH_TOL", "kernel_functions", "kernel_params", "put_joint_data", "run_kernel",
+__all__ = ["REACH_TOL", "kernel_functions", "kernel_params", "line_meet", "put_joint_data",
+           "run_kernel",
            "single_and_batch",
            "targets"]
 
@@ -146,3 +147,15 @@ def kernel_functions(kernel: str, number: int, build: Callable[[Robot], NDArray[
                     (solve, "every configuration of a batch of targets")):
         f.__doc__ = f"Solver {number}'s {what} (:func:`er_dvlp.solvers._common.kernel_functions`)."
     return params, kernel_of, solve
+
+
+def line_meet(o1: NDArray[np.float64], w1: NDArray[np.float64], o2: NDArray[np.float64],
+              w2: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Midpoint of the closest points of two non-parallel lines (a point ``o`` and a
+    direction ``w`` each): where two axes meet, as the solvers read them [mm]."""
+    n = np.cross(w1, w2)
+    nn = n @ n
+    d = o2 - o1
+    t1 = np.cross(d, w2) @ n / nn
+    t2 = np.cross(d, w1) @ n / nn
+    return 0.5 * ((o1 + t1 * w1) + (o2 + t2 * w2))  # type: ignore[no-any-return]

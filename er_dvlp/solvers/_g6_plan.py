@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from ..errors import KinematicsError
 from ..robot import Robot
+from ._common import line_meet
 
 __all__ = ["GEOM_TOL", "NUMBER", "Plan", "applies", "plan", "poe"]
 
@@ -90,16 +91,6 @@ def _line_gap(w1: Array, p1: Array, w2: Array, p2: Array) -> tuple[float, float]
     return s, abs(float(d @ c)) / s
 
 
-def _meet(w1: Array, p1: Array, w2: Array, p2: Array) -> Array:
-    """The point where two meeting lines meet (midpoint of the closest points)."""
-    c = np.cross(w1, w2)
-    cc = c @ c
-    d = p2 - p1
-    t1 = np.cross(d, w2) @ c / cc
-    t2 = np.cross(d, w1) @ c / cc
-    return 0.5 * ((p1 + t1 * w1) + (p2 + t2 * w2))
-
-
 def _plan(robot: Robot) -> Plan:
     if robot.kinematics == "plugin":
         raise _refuse(robot, "its forward kinematics comes from a plugin")
@@ -117,7 +108,7 @@ def _plan(robot: Robot) -> Plan:
                     f"{k + 1}-{k + 2}: parallel")
         if s < GEOM_TOL or d > tol:
             continue
-        O = _meet(w[k], p[k], w[k + 1], p[k + 1])
+        O = line_meet(p[k], w[k], p[k + 1], w[k + 1])
         order = tuple((k + j) % 6 for j in range(6))
         for search, inner_fwd in ((5, (2, 3, 4)), (2, (3, 4, 5))):
             for reverse in (False, True):
@@ -131,7 +122,7 @@ def _plan(robot: Robot) -> Plan:
                     kind, Q = "parallel", w[ia].copy()
                     quality = float(np.linalg.norm(np.cross(w[ic], w[ia])))
                 elif dab <= tol:
-                    kind, Q = "meet", _meet(w[ia], p[ia], w[ib], p[ib])
+                    kind, Q = "meet", line_meet(p[ia], w[ia], p[ib], w[ib])
                     quality = float(np.linalg.norm(np.cross(p[ic] - Q, w[ic]))) / size
                 else:
                     continue

@@ -34,7 +34,7 @@ from .._kernels import load
 from ..errors import KinematicsError
 from ..frames import EulerOrder, _inv_frames, rot
 from ..robot import Robot
-from ._common import REACH_TOL, kernel_functions, put_joint_data
+from ._common import REACH_TOL, kernel_functions, line_meet, put_joint_data
 
 __all__ = ["CONFIG_LABELS", "OPWGeometry", "geometry", "kernel_of", "solve"]
 
@@ -97,16 +97,6 @@ def _align(axis: int) -> Array:
     M = np.eye(4)
     M[:3, :3] = e[:, cols]
     return M
-
-
-def _line_point(o1: Array, w1: Array, o2: Array, w2: Array) -> Array:
-    """Midpoint of the closest points of two non-parallel lines."""
-    n = np.cross(w1, w2)
-    nn = n @ n
-    d = o2 - o1
-    t1 = np.cross(d, w2) @ n / nn
-    t2 = np.cross(d, w1) @ n / nn
-    return 0.5 * ((o1 + t1 * w1) + (o2 + t2 * w2))
 
 
 def _dist_to_line(p: Array, o: Array, w: Array) -> float:
@@ -181,7 +171,7 @@ def _geometry(robot: Robot) -> OPWGeometry:
                           f"to axis {i + 1}; {t}", off, GEOM_TOL)
     if np.linalg.norm(np.cross(w[3], w[4])) < GEOM_TOL:
         raise _refuse(robot, "axes 4 and 5 are parallel")
-    c = _line_point(o[3], w[3], o[4], w[4])
+    c = line_meet(o[3], w[3], o[4], w[4])
     dist = [_dist_to_line(c, o[i], w[i]) for i in (3, 4, 5)]
     if max(dist) > tol:
         i = int(np.argmax(dist))
