@@ -13,11 +13,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .._cli_common import add_plugin_options
 from .._format import (
     Progress,
     UsageError,
-    add_link_options,
-    add_numerical_option,
     emit_json,
     link_options,
     numerical_options,
@@ -56,14 +55,7 @@ def add_commands(sub: Any) -> None:
                    help="also run the kit on N robots of the same description with other "
                         "lengths, offsets and directions (a plugin may refuse one; "
                         "default 0)")
-    s.add_argument("--plugins", action="append", metavar="PATH",
-                   help="plugin file or folder (repeatable)")
-    s.add_argument("--no-entry-points", action="store_true",
-                   help="do not load plugins of installed distributions")
-    add_link_options(s)
-    add_numerical_option(s)
-    s.add_argument("--trust-robot-plugins", action="store_true",
-                   help="load a robot file's plugins even from outside its folder")
+    add_plugin_options(s)  # --plugins, --no-entry-points, trust, link and numerical options
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=cmd_check)
 
