@@ -189,6 +189,14 @@ def bench_opw() -> None:
     _threads(before)
     row("the kernel alone, 1 thread, into arrays given (no 90 MB result to allocate), "
         "poses/s", f"{n / t / 1e6:.2f} M")
+    from er_dvlp._kernels import load
+
+    out = np.empty_like(T)
+    tc = timed(lambda: K.check_solve(T, 1e-6, P, q, w, 0, n), repeat=5)
+    tt = timed(lambda: load("host").check_targets(T, 1e-6, out), repeat=5)
+    row("the host's check in the kernel (check_solve - solve) / the check alone with its "
+        "copy (check_targets), ns a target, 1 thread",
+        f"{(tc - t) / n * 1e9:.0f} / {tt / n * 1e9:.0f} ns", "", f"solve {t / n * 1e9:.0f} ns")
     t_host = timed(lambda: h.inverse(T, number=17), repeat=3)
     row("host.inverse batch of 200k, poses/s", f"{n / t_host / 1e6:.2f} M")
     t1 = timed(lambda: h.inverse(T[0], number=17), number=2000)
@@ -499,6 +507,30 @@ def bench_start() -> None:
                 "yes" if warm <= 1 else "no")
 
 
+_COMPILE = """
+import importlib, time
+t = time.process_time()
+import numba
+print("numba import", round(time.process_time() - t, 1))
+for m in ("host", "chain", "jacobian", "opw"):
+    t = time.process_time()
+    importlib.import_module("er_dvlp._kernels." + m)
+    print(m, round(time.process_time() - t, 1))
+"""
+
+
+def bench_compile() -> None:
+    """What the first ``ik --kin 17`` after install compiles: each kernel module imported
+    in turn into an empty numba cache, CPU seconds each (a subprocess)."""
+    header("First compile: the kernels of ik --kin 17, CPU s a module (empty cache)")
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run([sys.executable, "-c", _COMPILE], check=True, text=True,
+                             capture_output=True, env={**os.environ, "NUMBA_CACHE_DIR": tmp})
+    for line in out.stdout.splitlines():
+        name, value = line.rsplit(" ", 1)
+        row(f"compile {name}", f"{value} s")
+
+
 def bench_fk() -> None:
     """The chain kernel's figures (FK, Jacobian): benchmarks/bench_numerical.py."""
     import bench_numerical  # this folder is on sys.path when the script runs
@@ -774,7 +806,7 @@ SECTIONS = {"fk": bench_fk, "host": bench_host, "opw": bench_opw, "ur": bench_ur
             "scara": bench_scara,
             "helpers": bench_helpers, "plugins": bench_plugins, "start": bench_start,
             "numerical": bench_numerical, "check": bench_check, "peers": bench_peers,
-            "threads": bench_threads, "simd": bench_simd}
+            "threads": bench_threads, "simd": bench_simd, "compile": bench_compile}
 
 if __name__ == "__main__":
     args = sys.argv[1:]
